@@ -1,0 +1,28 @@
+//! One evaluation of each model.
+
+#![allow(missing_docs)] // criterion_group! generates an undocumented function.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use terramech::{Preset, Wheel};
+
+fn models(c: &mut Criterion) {
+    let wheel = Wheel::paper();
+    let soil = Preset::Table1.soil();
+    let wong_reece = soil.wong_reece.unwrap();
+    let cone_index = soil.cone_index.unwrap();
+    let dry_sand = Preset::DrySand.soil().wong_reece.unwrap();
+    c.bench_function("wong_reece_resultants_table1", |b| {
+        b.iter(|| wong_reece.resultants(&wheel, black_box(0.02), black_box(0.2)))
+    });
+    c.bench_function("wong_reece_resultants_dry_sand", |b| {
+        b.iter(|| dry_sand.resultants(&wheel, black_box(0.02), black_box(0.2)))
+    });
+    c.bench_function("cone_index_evaluate", |b| {
+        b.iter(|| cone_index.evaluate(&wheel, black_box(1137.96), black_box(0.2)))
+    });
+}
+
+criterion_group!(benches, models);
+criterion_main!(benches);

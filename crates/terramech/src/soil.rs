@@ -1,0 +1,674 @@
+//! Soil parameter sets, their validation and the presets.
+
+use std::f64::consts::FRAC_PI_2;
+
+use crate::error::{Domain, ParamError, check};
+
+/// The pressure-sinkage law sigma = k(b) zeta^n, in either of its two
+/// classic parameterisations. For n = 1 they are the same law with
+/// k1 = kc and k2 = kphi.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "form", rename_all = "snake_case", deny_unknown_fields)
+)]
+pub enum PressureSinkage {
+    /// Bekker: sigma = (kc / b + kphi) zeta^n.
+    Bekker {
+        /// Cohesive modulus kc \[N/m^(n+1)\], >= 0.
+        bekker_kc: f64,
+        /// Frictional modulus kphi \[N/m^(n+2)\], >= 0.
+        bekker_kphi: f64,
+    },
+    /// Reece: sigma = (k1 + k2 b) (zeta / b)^n, the paper's eq. (1).
+    Reece {
+        /// Cohesive modulus k1 \[Pa\], >= 0.
+        reece_k1: f64,
+        /// Frictional modulus k2 \[Pa/m\], >= 0.
+        reece_k2: f64,
+    },
+}
+
+impl PressureSinkage {
+    /// The factor k(b) of sigma = k(b) zeta^n \[N/m^(n+2)\] for a wheel of
+    /// `width` b \[m\] and sinkage exponent `n`.
+    pub fn modulus(&self, width: f64, n: f64) -> f64 {
+        match *self {
+            PressureSinkage::Bekker {
+                bekker_kc,
+                bekker_kphi,
+            } => bekker_kc / width + bekker_kphi,
+            PressureSinkage::Reece { reece_k1, reece_k2 } => {
+                (reece_k1 + reece_k2 * width) / width.powf(n)
+            }
+        }
+    }
+
+    fn validate(&self) -> Result<(), ParamError> {
+        let (a, b) = match *self {
+            PressureSinkage::Bekker {
+                bekker_kc,
+                bekker_kphi,
+            } => (
+                check("bekker_kc", bekker_kc, "N/m^(n+1)", Domain::NonNegative)?,
+                check("bekker_kphi", bekker_kphi, "N/m^(n+2)", Domain::NonNegative)?,
+            ),
+            PressureSinkage::Reece { reece_k1, reece_k2 } => (
+                check("reece_k1", reece_k1, "Pa", Domain::NonNegative)?,
+                check("reece_k2", reece_k2, "Pa/m", Domain::NonNegative)?,
+            ),
+        };
+        // Both moduli zero would be a soil without bearing capacity.
+        if a + b > 0.0 {
+            Ok(())
+        } else {
+            let field = match self {
+                PressureSinkage::Bekker { .. } => "bekker_kphi",
+                PressureSinkage::Reece { .. } => "reece_k2",
+            };
+            Err(ParamError {
+                field,
+                value: b,
+                unit: "(with the cohesive modulus also 0)",
+                expected: Domain::Positive,
+            })
+        }
+    }
+}
+
+/// Where the normal stress peaks: the angle theta_m as a function of slip i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)
+)]
+pub enum ThetaMLaw {
+    /// theta_m = c0 + c1 i, an absolute angle, as in the paper's Table 1
+    /// (c0 = 0.2 rad, c1 = 0.1 rad). While the entry angle is below it,
+    /// theta_m is clamped to theta_f and Wong and Reece's rear mapping
+    /// leaves no normal stress: the soil carries nothing until the wheel has
+    /// sunk past r (1 - cos theta_m), then the load grows continuously.
+    Absolute {
+        /// c0 \[rad\], in [0, pi/2].
+        c0: f64,
+        /// c1 \[rad\], in [-pi/2, pi/2].
+        c1: f64,
+    },
+    /// theta_m = (c0 + c1 i) theta_f, Wong and Reece's original ratio law.
+    Ratio {
+        /// c0 \[-\], in [0, 1].
+        c0: f64,
+        /// c1 \[-\], in [-1, 1].
+        c1: f64,
+    },
+}
+
+impl ThetaMLaw {
+    fn validate(&self) -> Result<(), ParamError> {
+        match *self {
+            ThetaMLaw::Absolute { c0, c1 } => {
+                check("theta_m.c0", c0, "rad", Domain::Closed(0.0, FRAC_PI_2))?;
+                check(
+                    "theta_m.c1",
+                    c1,
+                    "rad",
+                    Domain::Closed(-FRAC_PI_2, FRAC_PI_2),
+                )?;
+            }
+            ThetaMLaw::Ratio { c0, c1 } => {
+                check("theta_m.c0", c0, "", Domain::Closed(0.0, 1.0))?;
+                check("theta_m.c1", c1, "", Domain::Closed(-1.0, 1.0))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// theta_m \[rad\] at slip `slip`, entry angle `theta_f` and exit angle
+    /// `theta_r`, kept in [theta_r, theta_f].
+    pub fn theta_m(&self, slip: f64, theta_f: f64, theta_r: f64) -> f64 {
+        let raw = match *self {
+            ThetaMLaw::Absolute { c0, c1 } => c0 + c1 * slip,
+            ThetaMLaw::Ratio { c0, c1 } => (c0 + c1 * slip) * theta_f,
+        };
+        raw.clamp(theta_r, theta_f)
+    }
+}
+
+/// The plain parameters of the Wong-Reece model, before validation; what a
+/// soil file holds. Build a [`WongReeceSoil`] from it to use it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct WongReeceParams {
+    /// The pressure-sinkage law and its moduli.
+    pub pressure: PressureSinkage,
+    /// Sinkage exponent n \[-\], in (0, 5].
+    pub n: f64,
+    /// Cohesion c \[Pa\], >= 0.
+    pub cohesion: f64,
+    /// Internal friction angle phi \[rad\], in (0, pi/2).
+    pub friction_angle: f64,
+    /// Shear deformation modulus K \[m\] of Janosi-Hanamoto, in (0, 10].
+    pub shear_modulus_k: f64,
+    /// The law of the angle of maximum normal stress.
+    pub theta_m: ThetaMLaw,
+    /// Rebound ratio \[-\], in [0, 1]: the exit sinkage behind the wheel as a
+    /// fraction of the sinkage. 0 (the default) gives theta_r = 0, the usual
+    /// choice for a rigid wheel.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub rebound_ratio: f64,
+}
+
+/// A validated Wong-Reece soil; see [`crate::wong_reece`] for the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "WongReeceParams", into = "WongReeceParams")
+)]
+pub struct WongReeceSoil {
+    params: WongReeceParams,
+    tan_phi: f64,
+}
+
+impl WongReeceSoil {
+    /// Validates `params`: finite values, moduli >= 0 (not both zero),
+    /// n in (0, 5], cohesion >= 0, friction_angle in (0, pi/2),
+    /// shear_modulus_k in (0, 10] m, the theta_m coefficients and
+    /// rebound_ratio in [0, 1].
+    ///
+    /// ```
+    /// use terramech::{PressureSinkage, ThetaMLaw, WongReeceParams, WongReeceSoil};
+    /// let soil = WongReeceSoil::new(WongReeceParams {
+    ///     pressure: PressureSinkage::Bekker { bekker_kc: 990.0, bekker_kphi: 1_528_430.0 },
+    ///     n: 1.1,
+    ///     cohesion: 1040.0,
+    ///     friction_angle: 28f64.to_radians(),
+    ///     shear_modulus_k: 0.01,
+    ///     theta_m: ThetaMLaw::Ratio { c0: 0.4, c1: 0.15 },
+    ///     rebound_ratio: 0.0,
+    /// })?;
+    /// assert!(soil.params().n > 1.0);
+    /// let err = WongReeceSoil::new(WongReeceParams { friction_angle: 2.0, ..*soil.params() })
+    ///     .unwrap_err();
+    /// assert_eq!(err.field, "friction_angle");
+    /// # Ok::<(), terramech::ParamError>(())
+    /// ```
+    pub fn new(params: WongReeceParams) -> Result<Self, ParamError> {
+        params.pressure.validate()?;
+        check("n", params.n, "", Domain::LeftOpen(0.0, 5.0))?;
+        check("cohesion", params.cohesion, "Pa", Domain::NonNegative)?;
+        check(
+            "friction_angle",
+            params.friction_angle,
+            "rad",
+            Domain::Open(0.0, FRAC_PI_2),
+        )?;
+        check(
+            "shear_modulus_k",
+            params.shear_modulus_k,
+            "m",
+            Domain::LeftOpen(0.0, 10.0),
+        )?;
+        params.theta_m.validate()?;
+        check(
+            "rebound_ratio",
+            params.rebound_ratio,
+            "",
+            Domain::Closed(0.0, 1.0),
+        )?;
+        Ok(Self {
+            params,
+            tan_phi: params.friction_angle.tan(),
+        })
+    }
+
+    /// The validated parameters.
+    pub fn params(&self) -> &WongReeceParams {
+        &self.params
+    }
+
+    /// tan(phi), cached.
+    pub fn tan_phi(&self) -> f64 {
+        self.tan_phi
+    }
+}
+
+impl TryFrom<WongReeceParams> for WongReeceSoil {
+    type Error = ParamError;
+    fn try_from(params: WongReeceParams) -> Result<Self, ParamError> {
+        Self::new(params)
+    }
+}
+
+impl From<WongReeceSoil> for WongReeceParams {
+    fn from(soil: WongReeceSoil) -> Self {
+        soil.params
+    }
+}
+
+/// The plain parameters of the cone-index model (Brixius 1987) before
+/// validation; what a soil file holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct ConeIndexParams {
+    /// Cone index CI \[Pa\], > 0.
+    pub cone_index: f64,
+    /// Tyre section height h \[m\], > 0. Used only in the mobility number.
+    pub section_height: f64,
+    /// Tyre deflection delta \[m\], in [0, section_height). The paper gives
+    /// no formula for it; 0 is a rigid wheel.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub deflection: f64,
+    /// Vertical soil stiffness k_z \[N/m\], > 0: the spring that carries the
+    /// load in this model, which says nothing about the vertical itself.
+    pub stiffness_kz: f64,
+    /// Vertical soil damping d_z \[N s/m\], >= 0.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub damping_dz: f64,
+}
+
+/// A validated cone-index soil; see [`crate::cone_index`] for the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "ConeIndexParams", into = "ConeIndexParams")
+)]
+pub struct ConeIndexSoil {
+    params: ConeIndexParams,
+}
+
+impl ConeIndexSoil {
+    /// Validates `params`: cone_index, section_height and stiffness_kz
+    /// finite and > 0, deflection in [0, section_height), damping_dz >= 0.
+    pub fn new(params: ConeIndexParams) -> Result<Self, ParamError> {
+        check("cone_index", params.cone_index, "Pa", Domain::Positive)?;
+        check(
+            "section_height",
+            params.section_height,
+            "m",
+            Domain::Positive,
+        )?;
+        check(
+            "deflection",
+            params.deflection,
+            "m",
+            Domain::Closed(0.0, params.section_height * (1.0 - f64::EPSILON)),
+        )?;
+        check("stiffness_kz", params.stiffness_kz, "N/m", Domain::Positive)?;
+        check(
+            "damping_dz",
+            params.damping_dz,
+            "N s/m",
+            Domain::NonNegative,
+        )?;
+        Ok(Self { params })
+    }
+
+    /// The validated parameters.
+    pub fn params(&self) -> &ConeIndexParams {
+        &self.params
+    }
+}
+
+impl TryFrom<ConeIndexParams> for ConeIndexSoil {
+    type Error = ParamError;
+    fn try_from(params: ConeIndexParams) -> Result<Self, ParamError> {
+        Self::new(params)
+    }
+}
+
+impl From<ConeIndexSoil> for ConeIndexParams {
+    fn from(soil: ConeIndexSoil) -> Self {
+        soil.params
+    }
+}
+
+/// A named soil with the parameters of one or both models; what a soil
+/// file holds and what a preset gives.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Soil {
+    /// A human-readable name.
+    pub name: String,
+    /// Wong-Reece parameters, if the soil has them.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub wong_reece: Option<WongReeceSoil>,
+    /// Cone-index parameters, if the soil has them.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub cone_index: Option<ConeIndexSoil>,
+}
+
+/// The built-in soils.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Preset {
+    /// The soil of Table 1 of Kovacs, Peiret, Holz, Teichmann, Kovecses,
+    /// "Simulation techniques and models for wheel-soil interaction", with
+    /// both models: Reece k1 = 5.7 kPa, k2 = 2293.2 kPa/m, n = 1,
+    /// c = 1.15 kPa, phi = 0.5498 rad, K = 0.0115 m, theta_m = 0.2 + 0.1 i
+    /// rad; CI = 400 kPa, h = 0.1625 m, k_z = 116.18 kN/m, d_z = 10 kN s/m.
+    /// The paper treats the wheel as rigid and gives no tyre deflection, so
+    /// deflection = 0 is assumed; theta_r = 0 (no rebound), the usual choice
+    /// the paper leaves implicit.
+    Table1,
+    /// Dry sand (Land Locomotion Lab): n = 1.1, kc = 0.99 kN/m^2.1,
+    /// kphi = 1528.43 kN/m^3.1, c = 1.04 kPa, phi = 28 deg.
+    /// Source: the terrain table of Wong, "Theory of Ground Vehicles", as
+    /// reproduced in public simulation code (gz-terramechanics'
+    /// soil_params.yaml, PyChrono scripts). K is not in the table: 10 mm is
+    /// assumed, the value gz-terramechanics assumes for dry sand.
+    DrySand,
+    /// Sandy loam, 15% moisture: n = 0.7, kc = 5.27 kN/m^1.7,
+    /// kphi = 1515.04 kN/m^2.7, c = 1.72 kPa, phi = 29 deg. Source as for
+    /// [`Preset::DrySand`]. K is not in the table: 10 mm is assumed, as for
+    /// the dry sand.
+    SandyLoam,
+    /// Clayey soil, 38% moisture: n = 0.5, kc = 13.19 kN/m^1.5,
+    /// kphi = 692.15 kN/m^2.5, c = 4.14 kPa, phi = 13 deg. Source as for
+    /// [`Preset::DrySand`]. K is not in the table: 6 mm is assumed, the value
+    /// gz-terramechanics assumes for clay.
+    ClayeySoil,
+    /// Heavy clay, 25% moisture: n = 0.13, kc = 12.70 kN/m^1.13,
+    /// kphi = 1555.95 kN/m^2.13, c = 68.95 kPa, phi = 34 deg. Source as for
+    /// [`Preset::DrySand`]. K is not in the table: 6 mm is assumed, as for
+    /// the clayey soil.
+    HeavyClay,
+    /// Snow (US): n = 1.6, kc = 4.37 kN/m^2.6, kphi = 196.72 kN/m^3.6,
+    /// c = 1.03 kPa, phi = 19.7 deg. Source as for [`Preset::DrySand`].
+    /// K is not in the table: 10 mm is assumed (no public value was found;
+    /// the sand value is the neutral choice).
+    Snow,
+    /// LETE sand: n = 0.79, kc = 102 kN/m^1.79, kphi = 5301 kN/m^2.79,
+    /// c = 1.3 kPa, phi = 31.1 deg, K = 1.2 cm. Source as for
+    /// [`Preset::DrySand`].
+    LeteSand,
+    /// Lunar nominal regolith: n = 1, kc = 1.4 kN/m^2, kphi = 820 kN/m^3,
+    /// c = 0.17 kPa, phi = 35 deg, K = 1.78 cm. Source as for
+    /// [`Preset::DrySand`].
+    LunarRegolith,
+}
+
+/// theta_m law assumed for the textbook presets, whose source gives none:
+/// Wong and Reece's ratio law with c0 = 0.4, c1 = 0.15, coefficients
+/// commonly used for sandy soils in rover terramechanics (e.g. Ishigami et
+/// al. 2007, J. Field Robotics, for Toyoura sand).
+const TEXTBOOK_THETA_M: ThetaMLaw = ThetaMLaw::Ratio { c0: 0.4, c1: 0.15 };
+
+impl Preset {
+    /// Every preset, in the order of the table.
+    pub const ALL: [Preset; 8] = [
+        Preset::Table1,
+        Preset::DrySand,
+        Preset::SandyLoam,
+        Preset::ClayeySoil,
+        Preset::HeavyClay,
+        Preset::Snow,
+        Preset::LeteSand,
+        Preset::LunarRegolith,
+    ];
+
+    /// The preset's command-line name, e.g. `table1`, `dry-sand`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Table1 => "table1",
+            Preset::DrySand => "dry-sand",
+            Preset::SandyLoam => "sandy-loam",
+            Preset::ClayeySoil => "clayey-soil",
+            Preset::HeavyClay => "heavy-clay",
+            Preset::Snow => "snow",
+            Preset::LeteSand => "lete-sand",
+            Preset::LunarRegolith => "lunar-regolith",
+        }
+    }
+
+    /// The preset named `name` (see [`Preset::name`]).
+    pub fn from_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The preset's soil.
+    ///
+    /// ```
+    /// use terramech::Preset;
+    /// let soil = Preset::Table1.soil();
+    /// assert!(soil.wong_reece.is_some() && soil.cone_index.is_some());
+    /// assert!(Preset::DrySand.soil().cone_index.is_none());
+    /// ```
+    pub fn soil(self) -> Soil {
+        // (n, kc [kN/m^(n+1)], kphi [kN/m^(n+2)], c [kPa], phi [deg], K [m])
+        let textbook = |name: &str, n: f64, kc: f64, kphi: f64, c: f64, phi: f64, k: f64| Soil {
+            name: name.to_owned(),
+            wong_reece: Some(
+                WongReeceSoil::new(WongReeceParams {
+                    pressure: PressureSinkage::Bekker {
+                        bekker_kc: kc * 1e3,
+                        bekker_kphi: kphi * 1e3,
+                    },
+                    n,
+                    cohesion: c * 1e3,
+                    friction_angle: phi.to_radians(),
+                    shear_modulus_k: k,
+                    theta_m: TEXTBOOK_THETA_M,
+                    rebound_ratio: 0.0,
+                })
+                .expect("preset parameters are valid"),
+            ),
+            cone_index: None,
+        };
+        match self {
+            Preset::Table1 => Soil {
+                name: "Table 1 (Kovacs et al.)".to_owned(),
+                wong_reece: Some(
+                    WongReeceSoil::new(WongReeceParams {
+                        pressure: PressureSinkage::Reece {
+                            reece_k1: 5.7e3,
+                            reece_k2: 2293.2e3,
+                        },
+                        n: 1.0,
+                        cohesion: 1.15e3,
+                        friction_angle: 0.5498,
+                        shear_modulus_k: 0.0115,
+                        theta_m: ThetaMLaw::Absolute { c0: 0.2, c1: 0.1 },
+                        rebound_ratio: 0.0,
+                    })
+                    .expect("preset parameters are valid"),
+                ),
+                cone_index: Some(
+                    ConeIndexSoil::new(ConeIndexParams {
+                        cone_index: 400e3,
+                        section_height: 0.1625,
+                        deflection: 0.0,
+                        stiffness_kz: 116.18e3,
+                        damping_dz: 10e3,
+                    })
+                    .expect("preset parameters are valid"),
+                ),
+            },
+            Preset::DrySand => textbook("dry sand (LLL)", 1.1, 0.99, 1528.43, 1.04, 28.0, 0.010),
+            Preset::SandyLoam => textbook("sandy loam", 0.7, 5.27, 1515.04, 1.72, 29.0, 0.010),
+            Preset::ClayeySoil => textbook("clayey soil", 0.5, 13.19, 692.15, 4.14, 13.0, 0.006),
+            Preset::HeavyClay => textbook("heavy clay", 0.13, 12.70, 1555.95, 68.95, 34.0, 0.006),
+            Preset::Snow => textbook("snow (US)", 1.6, 4.37, 196.72, 1.03, 19.7, 0.010),
+            Preset::LeteSand => textbook("LETE sand", 0.79, 102.0, 5301.0, 1.3, 31.1, 0.012),
+            Preset::LunarRegolith => textbook(
+                "lunar nominal regolith",
+                1.0,
+                1.4,
+                820.0,
+                0.17,
+                35.0,
+                0.0178,
+            ),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table1() -> WongReeceParams {
+        *Preset::Table1.soil().wong_reece.unwrap().params()
+    }
+
+    #[test]
+    fn every_preset_is_valid_and_named_uniquely() {
+        for p in Preset::ALL {
+            assert_eq!(Preset::from_name(p.name()), Some(p));
+            assert!(p.soil().wong_reece.is_some());
+        }
+        assert_eq!(Preset::from_name("quicksand"), None);
+    }
+
+    #[test]
+    fn bekker_and_reece_agree_for_n_one() {
+        let bekker = PressureSinkage::Bekker {
+            bekker_kc: 5.7e3,
+            bekker_kphi: 2293.2e3,
+        };
+        let reece = PressureSinkage::Reece {
+            reece_k1: 5.7e3,
+            reece_k2: 2293.2e3,
+        };
+        let (kb, kr) = (bekker.modulus(0.25, 1.0), reece.modulus(0.25, 1.0));
+        assert!((kb - kr).abs() < 1e-9 * kb);
+        assert!((kb - (5.7e3 / 0.25 + 2293.2e3)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn invalid_parameters_name_their_field() {
+        let cases: [(WongReeceParams, &str); 8] = [
+            (WongReeceParams { n: 0.0, ..table1() }, "n"),
+            (
+                WongReeceParams {
+                    n: f64::NAN,
+                    ..table1()
+                },
+                "n",
+            ),
+            (
+                WongReeceParams {
+                    cohesion: -1.0,
+                    ..table1()
+                },
+                "cohesion",
+            ),
+            (
+                WongReeceParams {
+                    friction_angle: 0.0,
+                    ..table1()
+                },
+                "friction_angle",
+            ),
+            (
+                WongReeceParams {
+                    friction_angle: FRAC_PI_2,
+                    ..table1()
+                },
+                "friction_angle",
+            ),
+            (
+                WongReeceParams {
+                    shear_modulus_k: f64::INFINITY,
+                    ..table1()
+                },
+                "shear_modulus_k",
+            ),
+            (
+                WongReeceParams {
+                    rebound_ratio: 1.5,
+                    ..table1()
+                },
+                "rebound_ratio",
+            ),
+            (
+                WongReeceParams {
+                    pressure: PressureSinkage::Reece {
+                        reece_k1: -5.0,
+                        reece_k2: 1.0,
+                    },
+                    ..table1()
+                },
+                "reece_k1",
+            ),
+        ];
+        for (params, field) in cases {
+            assert_eq!(WongReeceSoil::new(params).unwrap_err().field, field);
+        }
+        let zero = WongReeceParams {
+            pressure: PressureSinkage::Bekker {
+                bekker_kc: 0.0,
+                bekker_kphi: 0.0,
+            },
+            ..table1()
+        };
+        assert_eq!(WongReeceSoil::new(zero).unwrap_err().field, "bekker_kphi");
+    }
+
+    #[test]
+    fn invalid_cone_index_parameters_name_their_field() {
+        let ok = *Preset::Table1.soil().cone_index.unwrap().params();
+        let cases = [
+            (
+                ConeIndexParams {
+                    cone_index: 0.0,
+                    ..ok
+                },
+                "cone_index",
+            ),
+            (
+                ConeIndexParams {
+                    deflection: 0.2,
+                    ..ok
+                },
+                "deflection",
+            ),
+            (
+                ConeIndexParams {
+                    deflection: -0.01,
+                    ..ok
+                },
+                "deflection",
+            ),
+            (
+                ConeIndexParams {
+                    stiffness_kz: f64::NAN,
+                    ..ok
+                },
+                "stiffness_kz",
+            ),
+            (
+                ConeIndexParams {
+                    damping_dz: -1.0,
+                    ..ok
+                },
+                "damping_dz",
+            ),
+            (
+                ConeIndexParams {
+                    section_height: -0.1,
+                    ..ok
+                },
+                "section_height",
+            ),
+        ];
+        for (params, field) in cases {
+            assert_eq!(ConeIndexSoil::new(params).unwrap_err().field, field);
+        }
+    }
+
+    #[test]
+    fn theta_m_laws_and_clamping() {
+        let abs = ThetaMLaw::Absolute { c0: 0.2, c1: 0.1 };
+        assert!((abs.theta_m(0.5, 1.0, 0.0) - 0.25).abs() < 1e-15);
+        assert_eq!(abs.theta_m(0.5, 0.1, 0.0), 0.1);
+        let ratio = ThetaMLaw::Ratio { c0: 0.4, c1: 0.15 };
+        assert!((ratio.theta_m(1.0, 0.5, 0.0) - 0.275).abs() < 1e-15);
+        assert_eq!(ratio.theta_m(-1.0, 0.5, 0.2), 0.2);
+    }
+}

@@ -1,0 +1,178 @@
+//! Reference computations written from the paper's equations, independent
+//! of the crate's quadrature: the Wong-Reece stresses and an adaptive
+//! Gauss-Kronrod quadrature of them.
+
+#![allow(dead_code)]
+
+use terramech::{PressureSinkage, ThetaMLaw, Wheel, WongReeceParams};
+
+/// The model's angles and stresses, written again from NOTES.md section 1.
+pub struct Reference {
+    pub k: f64,
+    pub n: f64,
+    pub c: f64,
+    pub tan_phi: f64,
+    pub big_k: f64,
+    pub r: f64,
+    pub b: f64,
+    pub theta_f: f64,
+    pub theta_m: f64,
+    pub theta_r: f64,
+    pub slip: f64,
+}
+
+impl Reference {
+    pub fn new(p: &WongReeceParams, wheel: &Wheel, z: f64, slip: f64) -> Self {
+        let (r, b) = (wheel.radius(), wheel.width());
+        let k = match p.pressure {
+            PressureSinkage::Bekker {
+                bekker_kc,
+                bekker_kphi,
+            } => bekker_kc / b + bekker_kphi,
+            PressureSinkage::Reece { reece_k1, reece_k2 } => {
+                (reece_k1 + reece_k2 * b) / b.powf(p.n)
+            }
+        };
+        let theta_f = (1.0 - z / r).acos();
+        let theta_r = -(1.0 - p.rebound_ratio * z / r).acos();
+        let theta_m = match p.theta_m {
+            ThetaMLaw::Absolute { c0, c1 } => c0 + c1 * slip,
+            ThetaMLaw::Ratio { c0, c1 } => (c0 + c1 * slip) * theta_f,
+        }
+        .clamp(theta_r, theta_f);
+        Self {
+            k,
+            n: p.n,
+            c: p.cohesion,
+            tan_phi: p.friction_angle.tan(),
+            big_k: p.shear_modulus_k,
+            r,
+            b,
+            theta_f,
+            theta_m,
+            theta_r,
+            slip,
+        }
+    }
+
+    pub fn sigma(&self, t: f64) -> f64 {
+        let eq = if t >= self.theta_m {
+            t
+        } else {
+            self.theta_f
+                - (t - self.theta_r) / (self.theta_m - self.theta_r) * (self.theta_f - self.theta_m)
+        };
+        self.k
+            * (self.r * (eq.cos() - self.theta_f.cos()))
+                .max(0.0)
+                .powf(self.n)
+    }
+
+    pub fn tau(&self, t: f64) -> f64 {
+        let j = self.r * ((self.theta_f - t) - (1.0 - self.slip) * (self.theta_f.sin() - t.sin()));
+        let strength = self.c + self.sigma(t) * self.tan_phi;
+        j.signum() * strength * (1.0 - (-j.abs() / self.big_k).exp())
+    }
+
+    /// [F_sigma_x, F_sigma_z, F_tau_x, F_tau_z, T_tau] and the integrals of
+    /// the absolute integrands, the scale the relative error is taken on.
+    pub fn resultants(&self) -> ([f64; 5], [f64; 5]) {
+        let rb = self.r * self.b;
+        let scale = [rb, rb, rb, rb, rb * self.r];
+        let mut value = [0.0; 5];
+        let mut l1 = [0.0; 5];
+        let integrands: [&dyn Fn(f64) -> f64; 5] = [
+            &|t| self.sigma(t) * t.sin(),
+            &|t| self.sigma(t) * t.cos(),
+            &|t| self.tau(t) * t.cos(),
+            &|t| self.tau(t) * t.sin(),
+            &|t| self.tau(t),
+        ];
+        for (q, f) in integrands.iter().enumerate() {
+            for (a, b) in [(self.theta_r, self.theta_m), (self.theta_m, self.theta_f)] {
+                value[q] += scale[q] * adaptive(f, a, b, 1e-10);
+                l1[q] += scale[q] * adaptive(&|t| f(t).abs(), a, b, 1e-10);
+            }
+        }
+        (value, l1)
+    }
+}
+
+/// Gauss-Kronrod 7-15 on [a, b]: (Kronrod estimate, error estimate).
+fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    const XK: [f64; 8] = [
+        0.991_455_371_120_812_6,
+        0.949_107_912_342_758_5,
+        0.864_864_423_359_769_1,
+        0.741_531_185_599_394_4,
+        0.586_087_235_467_691_1,
+        0.405_845_151_377_397_2,
+        0.207_784_955_007_898_5,
+        0.0,
+    ];
+    const WK: [f64; 8] = [
+        0.022_935_322_010_529_22,
+        0.063_092_092_629_978_55,
+        0.104_790_010_322_250_2,
+        0.140_653_259_715_525_9,
+        0.169_004_726_639_267_9,
+        0.190_350_578_064_785_4,
+        0.204_432_940_075_298_9,
+        0.209_482_141_084_727_8,
+    ];
+    const WG: [f64; 4] = [
+        0.129_484_966_168_869_7,
+        0.279_705_391_489_276_7,
+        0.381_830_050_505_118_9,
+        0.417_959_183_673_469_4,
+    ];
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let fc = f(c);
+    let mut kronrod = WK[7] * fc;
+    let mut gauss = WG[3] * fc;
+    for i in 0..7 {
+        let (f1, f2) = (f(c - h * XK[i]), f(c + h * XK[i]));
+        kronrod += WK[i] * (f1 + f2);
+        if i % 2 == 1 {
+            gauss += WG[i / 2] * (f1 + f2);
+        }
+    }
+    (kronrod * h, ((kronrod - gauss) * h).abs())
+}
+
+/// int_a^b f to a relative accuracy `rel` of int_a^b |f|, by bisection
+/// with the absolute tolerance split between the halves.
+pub fn adaptive(f: &dyn Fn(f64) -> f64, a: f64, b: f64, rel: f64) -> f64 {
+    fn recurse(f: &dyn Fn(f64) -> f64, a: f64, b: f64, abs_tol: f64, depth: u32) -> f64 {
+        let (whole, err) = gk15(f, a, b);
+        if err <= abs_tol || depth == 0 {
+            return whole;
+        }
+        let m = 0.5 * (a + b);
+        recurse(f, a, m, 0.5 * abs_tol, depth - 1) + recurse(f, m, b, 0.5 * abs_tol, depth - 1)
+    }
+    if b <= a {
+        return 0.0;
+    }
+    let scale = gk15(&|t| f(t).abs(), a, b).0.abs();
+    recurse(f, a, b, rel * scale.max(1e-300), 30)
+}
+
+impl Reference {
+    /// F_z = F_sigma_z + F_tau_z [N].
+    pub fn fz(&self) -> f64 {
+        let (v, _) = self.resultants();
+        v[1] + v[3]
+    }
+
+    /// Drawbar pull F_x = F_tau_x - F_sigma_x [N].
+    pub fn fx(&self) -> f64 {
+        let (v, _) = self.resultants();
+        v[2] - v[0]
+    }
+
+    /// T_tau [N m].
+    pub fn torque(&self) -> f64 {
+        self.resultants().0[4]
+    }
+}

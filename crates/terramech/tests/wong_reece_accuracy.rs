@@ -1,0 +1,156 @@
+//! The Wong-Reece resultants against references computed here from the
+//! model's equations: closed forms of the normal-stress integrals for n = 1,
+//! and an adaptive Gauss-Kronrod quadrature of stresses written from the
+//! equations for every other case.
+
+use std::f64::consts::FRAC_PI_2;
+
+mod common;
+
+use common::Reference;
+use terramech::{Preset, Wheel, WongReeceParams, WongReeceSoil};
+
+fn as_array(soil: &WongReeceSoil, wheel: &Wheel, z: f64, slip: f64) -> [f64; 5] {
+    let r = soil.resultants(wheel, z, slip);
+    [r.f_sigma_x, r.f_sigma_z, r.f_tau_x, r.f_tau_z, r.t_tau]
+}
+
+#[test]
+fn within_1e4_of_adaptive_reference_over_the_valid_range() {
+    let wheels = [
+        Wheel::paper(),
+        Wheel::new(0.1, 0.05).unwrap(),
+        Wheel::new(1.0, 0.5).unwrap(),
+    ];
+    let mut worst = (0.0, String::new());
+    let mut cases = 0;
+    for preset in Preset::ALL {
+        let base = preset.soil().wong_reece.unwrap();
+        for rebound_ratio in [0.0, 0.6] {
+            let params = WongReeceParams {
+                rebound_ratio,
+                ..*base.params()
+            };
+            let soil = WongReeceSoil::new(params).unwrap();
+            for wheel in &wheels {
+                let r = wheel.radius();
+                for z_fraction in [1e-4, 0.003, 0.02, 0.08, 0.25, 0.6, 1.0] {
+                    for slip in [-1.0, -0.6, -0.2, -0.05, 0.0, 0.05, 0.2, 0.5, 0.8, 1.0] {
+                        let z = z_fraction * r;
+                        let (reference, l1) = Reference::new(&params, wheel, z, slip).resultants();
+                        let got = as_array(&soil, wheel, z, slip);
+                        for q in 0..5 {
+                            let err = (got[q] - reference[q]).abs() / l1[q].max(1e-300);
+                            if err > worst.0 {
+                                worst = (
+                                    err,
+                                    format!(
+                                        "{} rebound {rebound_ratio} r {r} z {z} slip {slip} component {q}: {} vs {}",
+                                        preset.name(),
+                                        got[q],
+                                        reference[q]
+                                    ),
+                                );
+                            }
+                        }
+                        cases += 1;
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "{cases} cases, worst relative error {:.3e}: {}",
+        worst.0, worst.1
+    );
+    assert!(
+        worst.0 < 1e-4,
+        "worst relative error {:.3e}: {}",
+        worst.0,
+        worst.1
+    );
+}
+
+/// int_a^b cos(c + k t) dt.
+fn int_cos(c: f64, k: f64, a: f64, b: f64) -> f64 {
+    if k.abs() < 1e-12 {
+        (b - a) * c.cos()
+    } else {
+        ((c + k * b).sin() - (c + k * a).sin()) / k
+    }
+}
+
+/// int_a^b sin(c + k t) dt.
+fn int_sin(c: f64, k: f64, a: f64, b: f64) -> f64 {
+    if k.abs() < 1e-12 {
+        (b - a) * c.sin()
+    } else {
+        ((c + k * a).cos() - (c + k * b).cos()) / k
+    }
+}
+
+#[test]
+fn normal_stress_integrals_match_closed_form_for_n_one() {
+    let soil = Preset::Table1.soil().wong_reece.unwrap();
+    let p = *soil.params();
+    let wheel = Wheel::paper();
+    for z in [0.001, 0.01, 0.03, 0.1, 0.2794] {
+        for slip in [-0.5, 0.0, 0.3, 1.0] {
+            for rebound_ratio in [0.0, 0.5] {
+                let params = WongReeceParams { rebound_ratio, ..p };
+                let soil = WongReeceSoil::new(params).unwrap();
+                let g = Reference::new(&params, &wheel, z, slip);
+                let (tf, tm, tr) = (g.theta_f, g.theta_m, g.theta_r);
+                let krb = g.k * g.r * g.r * g.b;
+                // Front: sigma = k r (cos t - cos tf).
+                // int cos t sin t = (sin^2 tf - sin^2 tm) / 2.
+                let front_x = krb
+                    * (0.5 * (tf.sin().powi(2) - tm.sin().powi(2))
+                        - tf.cos() * int_sin(0.0, 1.0, tm, tf));
+                let front_z = krb
+                    * (0.5 * (tf - tm) + 0.25 * ((2.0 * tf).sin() - (2.0 * tm).sin())
+                        - tf.cos() * int_cos(0.0, 1.0, tm, tf));
+                // Rear: sigma = k r (cos(c0 - alpha t) - cos tf), alpha = (tf - tm)/(tm - tr).
+                let (rear_x, rear_z) = if tm > tr {
+                    let alpha = (tf - tm) / (tm - tr);
+                    let c0 = tf + alpha * tr;
+                    // cos(A) sin(t) = [sin(A + t) - sin(A - t)] / 2, A = c0 - alpha t.
+                    let x = 0.5
+                        * (int_sin(c0, 1.0 - alpha, tr, tm) - int_sin(c0, -alpha - 1.0, tr, tm))
+                        - tf.cos() * int_sin(0.0, 1.0, tr, tm);
+                    let z = 0.5
+                        * (int_cos(c0, -alpha - 1.0, tr, tm) + int_cos(c0, 1.0 - alpha, tr, tm))
+                        - tf.cos() * int_cos(0.0, 1.0, tr, tm);
+                    (krb * x, krb * z)
+                } else {
+                    (0.0, 0.0)
+                };
+                let got = soil.resultants(&wheel, z, slip);
+                let (ex, ez) = (front_x + rear_x, front_z + rear_z);
+                assert!(
+                    (got.f_sigma_z - ez).abs() <= 1e-7 * ez + 1e-9,
+                    "z {z} slip {slip}: F_sigma_z {} vs {ez}",
+                    got.f_sigma_z
+                );
+                assert!(
+                    (got.f_sigma_x - ex).abs() <= 1e-7 * ez + 1e-9,
+                    "z {z} slip {slip}: F_sigma_x {} vs {ex}",
+                    got.f_sigma_x
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn zero_sinkage_gives_no_force_and_axle_depth_is_the_limit() {
+    let soil = Preset::DrySand.soil().wong_reece.unwrap();
+    let wheel = Wheel::paper();
+    assert_eq!(soil.resultants(&wheel, 0.0, 0.3).fz(), 0.0);
+    let at_axle = soil.resultants(&wheel, wheel.radius(), 0.3);
+    let below = soil.resultants(&wheel, 2.0 * wheel.radius(), 0.3);
+    assert_eq!(at_axle, below);
+    assert!(
+        Reference::new(soil.params(), &wheel, wheel.radius(), 0.3).theta_f <= FRAC_PI_2 + 1e-12
+    );
+}

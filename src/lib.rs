@@ -1,0 +1,35 @@
+//! Helpers shared by the workspace's examples: command-line failure and
+//! PNG plots. Not a public API.
+
+pub mod plot;
+
+use std::fmt::Display;
+use std::process::ExitCode;
+
+/// Prints `program: message` on one line to stderr and gives exit code 2,
+/// the code every example uses for bad input.
+pub fn fail(program: &str, message: impl Display) -> ExitCode {
+    let text = message.to_string();
+    let line = text.lines().map(str::trim).collect::<Vec<_>>().join(" ");
+    eprintln!("{program}: {line}");
+    ExitCode::from(2)
+}
+
+/// Parses the command line with clap, turning every parse error into a
+/// one-line message and exit code 2; `--help` prints and exits 0.
+pub fn parse_args<T: clap::Parser>(program: &str) -> Result<T, ExitCode> {
+    T::try_parse().map_err(|err| {
+        use clap::error::ErrorKind;
+        match err.kind() {
+            ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                let _ = err.print();
+                ExitCode::SUCCESS
+            }
+            _ => {
+                let text = err.to_string();
+                let first = text.lines().next().unwrap_or("invalid arguments");
+                fail(program, first.trim_start_matches("error: "))
+            }
+        }
+    })
+}

@@ -1,0 +1,140 @@
+//! The drawbar_curve example as a user runs it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn example() -> PathBuf {
+    // Integration tests live in target/<profile>/deps; cargo builds the
+    // examples next door before running them.
+    let mut path = std::env::current_exe().unwrap();
+    path.pop();
+    path.pop();
+    path.join("examples").join("drawbar_curve")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(example())
+        .args(args)
+        .output()
+        .expect("drawbar_curve runs")
+}
+
+#[test]
+fn prints_the_documented_csv_one_row_per_slip() {
+    let out = run(&[
+        "--soil",
+        "table1",
+        "--load",
+        "1137.96",
+        "--slips",
+        "0,0.1,0.3",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("slip,sinkage_m,fx_n,fz_n,torque_nm,ft_n,fc_n,trr_nm")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    for (row, slip) in rows.iter().zip([0.0, 0.1, 0.3]) {
+        assert_eq!(row.len(), 8);
+        assert_eq!(row[0], slip);
+        // The load is carried and the equivalent system adds up:
+        // F_x = F_t - F_c, T = F_t r + T_rr.
+        assert!((row[3] - 1137.96).abs() < 1e-3);
+        assert!((row[2] - (row[5] - row[6])).abs() < 1e-3);
+        assert!((row[4] - (row[5] * 0.2794 + row[7])).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn cone_index_reports_the_mobility_number_and_its_spring_sinkage() {
+    let out = run(&["--model", "cone-index", "--slips", "0.2"]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let bn: f64 = stderr.trim().rsplit(' ').next().unwrap().parse().unwrap();
+    let by_hand = 400e3 * 0.25 * 0.5588 / 1137.96 / (1.0 + 3.0 * 0.25 / 0.5588);
+    assert!((bn - by_hand).abs() < 1e-3, "{stderr}");
+    let text = String::from_utf8(out.stdout).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!((row[1] - 1137.96 / 116.18e3).abs() < 1e-6);
+}
+
+#[test]
+fn held_sinkage_reads_a_soil_file_and_plots() {
+    let dir = std::env::temp_dir().join(format!("drawbar_curve_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let soil = dir.join("sand.toml");
+    terramech::Preset::DrySand.soil().save(&soil).unwrap();
+    let png = dir.join("curve.png");
+    let out = run(&[
+        "--soil-file",
+        soil.to_str().unwrap(),
+        "--sinkage",
+        "0.03",
+        "--slips",
+        "-0.5,0,0.5",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.lines()
+            .skip(1)
+            .all(|l| l.split(',').nth(1) == Some("0.030000"))
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_naming_the_problem() {
+    let dir = std::env::temp_dir().join(format!("drawbar_curve_bad_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let malformed = dir.join("bad.toml");
+    std::fs::write(&malformed, "name = \"x\"\n[wong_reece\nn = ").unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (&["--load", "-5"], "load = -5"),
+        (&["--load", "inf"], "load = inf"),
+        (&["--slips", "0,1.5"], "slip = 1.5"),
+        (&["--soil", "quicksand"], "unknown soil 'quicksand'"),
+        (&["--soil-file", malformed.to_str().unwrap()], "bad.toml"),
+        (&["--load", "1e7"], "cannot carry"),
+        (&["--radius", "0"], "radius = 0"),
+        (&["--frobnicate"], "--frobnicate"),
+    ];
+    for (args, needle) in cases {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    let help = run(&["--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8(help.stdout).unwrap();
+    for unit in ["[N]", "[m]", "[-]"] {
+        assert!(text.contains(unit), "--help documents units: {text}");
+    }
+}
