@@ -1,0 +1,70 @@
+//! Where a wheel touches soil: sinkage and the contact frame, from a direct
+//! query at the current poses (the narrow phase's manifolds are one step
+//! stale when the pre-step reads them).
+
+use rapier3d::prelude::*;
+
+/// A wheel's contact with one soil collider.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ContactFrame {
+    /// The soil collider.
+    pub soil: ColliderHandle,
+    /// Sinkage of the wheel's lowest point below the soil surface \[m\].
+    pub sinkage: f32,
+    /// Soil surface normal, pointing out of the soil.
+    pub normal_ws: Vector,
+    /// Longitudinal direction: the wheel's heading in the terrain plane,
+    /// axle x normal.
+    pub forward_ws: Vector,
+    /// Lateral direction, normal x forward.
+    pub lateral_ws: Vector,
+    /// The contact point: the wheel's lowest point, centre - r n.
+    pub point_ws: Vector,
+}
+
+/// The contact of a round wheel of `radius` centred at `centre_ws` with
+/// axle `axle_ws` (unit) against `collider`, if it touches it.
+///
+/// The nearest surface point to the centre gives the normal and the
+/// sinkage r - distance, exact for a round wheel on any surface shape,
+/// slopes included. A heightfield has no inside, so a centre below its
+/// surface is detected by the normal pointing against the surface's up.
+pub(crate) fn contact_with(
+    handle: ColliderHandle,
+    collider: &Collider,
+    centre_ws: Vector,
+    axle_ws: Vector,
+    radius: f32,
+) -> Option<ContactFrame> {
+    let projection = collider
+        .shape()
+        .project_point(collider.position(), centre_ws, false);
+    let offset = centre_ws - projection.point;
+    let distance = offset.length();
+    if !distance.is_finite() || distance < 1e-6 * radius {
+        return None;
+    }
+    let (normal_ws, depth) = if projection.is_inside {
+        (-offset / distance, radius + distance)
+    } else {
+        (offset / distance, radius - distance)
+    };
+    if depth <= 0.0 {
+        return None;
+    }
+    let forward = axle_ws.cross(normal_ws);
+    let length = forward.length();
+    // An axle along the normal (wheel lying flat) has no rolling direction.
+    if length < 1e-3 {
+        return None;
+    }
+    let forward_ws = forward / length;
+    Some(ContactFrame {
+        soil: handle,
+        sinkage: depth,
+        normal_ws,
+        forward_ws,
+        lateral_ws: normal_ws.cross(forward_ws),
+        point_ws: centre_ws - normal_ws * radius,
+    })
+}

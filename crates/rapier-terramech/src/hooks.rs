@@ -1,0 +1,57 @@
+//! The physics hooks that take wheel-soil pairs out of the rigid solver.
+
+use rapier3d::prelude::{ContactModificationContext, PairFilterContext, PhysicsHooks, SolverFlags};
+
+use crate::soil::SoilSet;
+use crate::wheel::WheelSet;
+
+/// Physics hooks wrapping the user's: a pair of a wheel collider and a soil
+/// collider keeps its contact manifolds (the plugin reads them to find
+/// candidate soils) but gets no rigid solver response; every other pair is
+/// forwarded to `user`.
+///
+/// Wheel colliders are given `ActiveHooks::FILTER_CONTACT_PAIRS` when they
+/// are added to a [`WheelSet`], so Rapier asks these hooks about every pair
+/// with a wheel; those pairs reach the user's `filter_contact_pair` like any
+/// other hooked pair.
+pub struct TerramechHooks<'a, H: ?Sized> {
+    pub(crate) soils: &'a SoilSet,
+    pub(crate) wheels: &'a WheelSet,
+    pub(crate) user: &'a H,
+}
+
+impl<'a, H: PhysicsHooks + ?Sized> TerramechHooks<'a, H> {
+    /// Hooks for `soils` and `wheels` that forward every other pair to
+    /// `user` (use `&()` for none).
+    pub fn new(soils: &'a SoilSet, wheels: &'a WheelSet, user: &'a H) -> Self {
+        Self {
+            soils,
+            wheels,
+            user,
+        }
+    }
+
+    fn is_wheel_on_soil(&self, context: &PairFilterContext) -> bool {
+        let (a, b) = (context.collider1, context.collider2);
+        (self.wheels.is_wheel_collider(a) && self.soils.contains(b))
+            || (self.wheels.is_wheel_collider(b) && self.soils.contains(a))
+    }
+}
+
+impl<H: PhysicsHooks + ?Sized> PhysicsHooks for TerramechHooks<'_, H> {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        if self.is_wheel_on_soil(context) {
+            Some(SolverFlags::empty())
+        } else {
+            self.user.filter_contact_pair(context)
+        }
+    }
+
+    fn filter_intersection_pair(&self, context: &PairFilterContext) -> bool {
+        self.user.filter_intersection_pair(context)
+    }
+
+    fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        self.user.modify_solver_contacts(context)
+    }
+}

@@ -1,0 +1,402 @@
+//! Wheels: registration, settings and telemetry.
+
+use std::collections::HashMap;
+
+use rapier3d::prelude::*;
+
+use crate::TerramechError;
+
+/// How the soil's reaction is applied to a wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ApplicationMode {
+    /// Bounded velocity constraints solved with the rest of the system (the
+    /// paper's eqs. 13-17). The default.
+    Implicit,
+    /// Forces computed from the state at the step's start (the paper's
+    /// eq. 11), for comparison. `damping_ratio` eta = d_z / k_z \[s\], >= 0,
+    /// adds vertical damping eta k (-v_n), with k the soil's tangent
+    /// stiffness dF_n/dz at the current sinkage.
+    Explicit {
+        /// Vertical damping ratio eta \[s\], >= 0 (the paper uses 0.1 s).
+        damping_ratio: f32,
+    },
+}
+
+/// Which rows are regularized (the paper's eq. 17): bounds at the model's
+/// full-slip force and an adaptive damping d = lambda_D / |u^k|, instead of
+/// bounds at the desired force |lambda_D| with a hard row. The normal row is
+/// never regularized (a regularized normal lets the wheel creep down), and
+/// the lateral row is always hard.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Regularization {
+    /// The traction row F_t.
+    pub traction: bool,
+    /// The compaction row F_c.
+    pub compaction: bool,
+    /// The residual torque row T_rr.
+    pub residual_torque: bool,
+}
+
+impl Regularization {
+    /// Every regularizable row regularized.
+    pub const ALL: Self = Self {
+        traction: true,
+        compaction: true,
+        residual_torque: true,
+    };
+}
+
+/// The components of the soil's reaction on a wheel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Component {
+    /// Normal force F_n \[N\] along the soil normal, at the centre.
+    Normal = 0,
+    /// Traction F_t \[N\] along the heading, at the contact point.
+    Traction,
+    /// Compaction resistance F_c \[N\] against the heading, at the centre.
+    Compaction,
+    /// Residual resistance torque T_rr \[N m\] against the spin.
+    ResidualTorque,
+    /// Lateral force \[N\] along normal x heading, at the contact point.
+    Lateral,
+}
+
+impl Component {
+    /// Every component, in index order.
+    pub const ALL: [Component; 5] = [
+        Component::Normal,
+        Component::Traction,
+        Component::Compaction,
+        Component::ResidualTorque,
+        Component::Lateral,
+    ];
+}
+
+/// One component's desired and applied values, in the sign convention of
+/// `terramech::GroundReaction`: normal along the soil normal, traction
+/// along the heading, compaction and residual torque as resistances
+/// (positive against forward motion and forward spin), lateral along
+/// normal x heading.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ComponentTelemetry {
+    /// The model's desired value lambda_D \[N or N m\].
+    pub desired: f32,
+    /// The lower bound given to the solver \[N or N m\].
+    pub lower: f32,
+    /// The upper bound given to the solver \[N or N m\].
+    pub upper: f32,
+    /// What the solver (implicit) or the force (explicit) applied \[N or N m\].
+    pub applied: f32,
+    /// Whether the applied value sits at a bound.
+    pub at_bound: bool,
+}
+
+/// What happened to a wheel in the last step; read it after each step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelTelemetry {
+    /// Whether the wheel touched soil.
+    pub in_contact: bool,
+    /// The soil collider it touched.
+    pub soil: Option<ColliderHandle>,
+    /// Sinkage \[m\] of the lowest rim point below the soil surface.
+    pub sinkage: f32,
+    /// Longitudinal slip ratio \[-\] in [-1, 1].
+    pub slip: f32,
+    /// Slip angle \[rad\]: atan of lateral over longitudinal centre speed.
+    pub slip_angle: f32,
+    /// Contact point (the lowest rim point) in world space \[m\].
+    pub contact_point_ws: Vector,
+    /// Soil normal in world space.
+    pub normal_ws: Vector,
+    /// Heading in the terrain plane, world space.
+    pub forward_ws: Vector,
+    /// The mobility number Bn used (cone-index soils).
+    pub mobility_number: Option<f32>,
+    /// Whether the model's inputs left its valid range and were clamped
+    /// (sinkage beyond the axle, a non-finite state).
+    pub clamped: bool,
+    /// Per component, indexed by [`Component`].
+    pub components: [ComponentTelemetry; 5],
+}
+
+impl WheelTelemetry {
+    /// The telemetry of one component.
+    pub fn component(&self, component: Component) -> &ComponentTelemetry {
+        &self.components[component as usize]
+    }
+}
+
+/// Builds a wheel for [`WheelSet::insert`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelBuilder {
+    collider: ColliderHandle,
+    radius: f32,
+    width: f32,
+    axle: Vector,
+    mode: ApplicationMode,
+    regularization: Regularization,
+}
+
+impl WheelBuilder {
+    /// A wheel for `collider` (on a dynamic body, centred on the wheel) of
+    /// `radius` \[m\], in (0, 100], and `width` \[m\], in (0, 100]; axle
+    /// along the body's local Y axis, implicit, not regularized.
+    pub fn new(collider: ColliderHandle, radius: f32, width: f32) -> Self {
+        Self {
+            collider,
+            radius,
+            width,
+            axle: Vector::Y,
+            mode: ApplicationMode::Implicit,
+            regularization: Regularization::default(),
+        }
+    }
+
+    /// The axle direction in the body's frame (any non-zero length). A
+    /// positive spin about it rolls the wheel forward.
+    pub fn axle(mut self, axle: Vector) -> Self {
+        self.axle = axle;
+        self
+    }
+
+    /// Implicit (default) or explicit application.
+    pub fn mode(mut self, mode: ApplicationMode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// Which rows are regularized (default: none).
+    pub fn regularization(mut self, regularization: Regularization) -> Self {
+        self.regularization = regularization;
+        self
+    }
+
+    /// Validates the wheel.
+    pub fn build(self) -> Result<Wheel, TerramechError> {
+        let geometry = terramech::Wheel::new(f64::from(self.radius), f64::from(self.width))?;
+        let length = self.axle.length();
+        if !length.is_finite() || length < 1e-6 {
+            return Err(TerramechError::Axle(self.axle.x, self.axle.y, self.axle.z));
+        }
+        if let ApplicationMode::Explicit { damping_ratio } = self.mode {
+            terramech::Domain::NonNegative
+                .contains(f64::from(damping_ratio))
+                .then_some(())
+                .ok_or(terramech::ParamError {
+                    field: "damping_ratio",
+                    value: f64::from(damping_ratio),
+                    unit: "s",
+                    expected: terramech::Domain::NonNegative,
+                })?;
+        }
+        Ok(Wheel {
+            collider: self.collider,
+            geometry,
+            axle_local: self.axle / length,
+            mode: self.mode,
+            regularization: self.regularization,
+            telemetry: WheelTelemetry::default(),
+            joints: None,
+        })
+    }
+}
+
+/// The two impulse joints that carry a wheel's rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WheelJoints {
+    pub terrain_body: RigidBodyHandle,
+    /// Anchored at the wheel centre: normal, compaction, residual torque.
+    pub centre: ImpulseJointHandle,
+    /// Anchored at the contact point: traction, lateral.
+    pub rim: ImpulseJointHandle,
+}
+
+/// A registered wheel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    pub(crate) collider: ColliderHandle,
+    pub(crate) geometry: terramech::Wheel,
+    pub(crate) axle_local: Vector,
+    pub(crate) mode: ApplicationMode,
+    pub(crate) regularization: Regularization,
+    pub(crate) telemetry: WheelTelemetry,
+    pub(crate) joints: Option<WheelJoints>,
+}
+
+impl Wheel {
+    /// The wheel's collider.
+    pub fn collider(&self) -> ColliderHandle {
+        self.collider
+    }
+
+    /// Radius r \[m\].
+    pub fn radius(&self) -> f32 {
+        self.geometry.radius() as f32
+    }
+
+    /// The last step's telemetry.
+    pub fn telemetry(&self) -> &WheelTelemetry {
+        &self.telemetry
+    }
+
+    /// Switches implicit/explicit application from the next step on.
+    pub fn set_mode(&mut self, mode: ApplicationMode) {
+        self.mode = mode;
+    }
+
+    /// Changes which rows are regularized from the next step on.
+    pub fn set_regularization(&mut self, regularization: Regularization) {
+        self.regularization = regularization;
+    }
+}
+
+/// The handle of a wheel in a [`WheelSet`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct WheelHandle {
+    index: u32,
+    generation: u32,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Slot {
+    generation: u32,
+    wheel: Option<Wheel>,
+}
+
+/// The set of wheels.
+#[derive(Debug, Clone, Default)]
+pub struct WheelSet {
+    slots: Vec<Slot>,
+    free: Vec<u32>,
+    by_collider: HashMap<ColliderHandle, WheelHandle>,
+}
+
+impl WheelSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Registers `wheel`. Its collider gets `ActiveHooks::FILTER_CONTACT_PAIRS`
+    /// (so the plugin's hooks see its pairs) and its body may rotate faster
+    /// than Rapier's default cap of (pi/4)/dt, which would otherwise stop a
+    /// wheel at 47 rad/s at 60 Hz. A collider already registered is
+    /// replaced.
+    pub fn insert(
+        &mut self,
+        wheel: Wheel,
+        colliders: &mut ColliderSet,
+        bodies: &mut RigidBodySet,
+    ) -> WheelHandle {
+        if let Some(collider) = colliders.get_mut(wheel.collider) {
+            let hooks = collider.active_hooks() | ActiveHooks::FILTER_CONTACT_PAIRS;
+            collider.set_active_hooks(hooks);
+            if let Some(body) = collider.parent().and_then(|b| bodies.get_mut(b)) {
+                body.set_allow_fast_rotation(true);
+            }
+        }
+        if let Some(old) = self.by_collider.get(&wheel.collider).copied() {
+            self.take(old);
+        }
+        let collider = wheel.collider;
+        let handle = match self.free.pop() {
+            Some(index) => {
+                let slot = &mut self.slots[index as usize];
+                slot.wheel = Some(wheel);
+                WheelHandle {
+                    index,
+                    generation: slot.generation,
+                }
+            }
+            None => {
+                self.slots.push(Slot {
+                    generation: 0,
+                    wheel: Some(wheel),
+                });
+                WheelHandle {
+                    index: (self.slots.len() - 1) as u32,
+                    generation: 0,
+                }
+            }
+        };
+        self.by_collider.insert(collider, handle);
+        handle
+    }
+
+    /// Unregisters a wheel and removes its joints; its collider contacts
+    /// soil rigidly again.
+    pub fn remove(
+        &mut self,
+        handle: WheelHandle,
+        impulse_joints: &mut ImpulseJointSet,
+    ) -> Option<Wheel> {
+        let mut wheel = self.take(handle)?;
+        if let Some(joints) = wheel.joints.take() {
+            impulse_joints.remove(joints.centre, true);
+            impulse_joints.remove(joints.rim, true);
+        }
+        Some(wheel)
+    }
+
+    fn take(&mut self, handle: WheelHandle) -> Option<Wheel> {
+        let slot = self.slots.get_mut(handle.index as usize)?;
+        if slot.generation != handle.generation {
+            return None;
+        }
+        let wheel = slot.wheel.take()?;
+        slot.generation = slot.generation.wrapping_add(1);
+        self.free.push(handle.index);
+        self.by_collider.remove(&wheel.collider);
+        Some(wheel)
+    }
+
+    /// The wheel of `handle`.
+    pub fn get(&self, handle: WheelHandle) -> Option<&Wheel> {
+        let slot = self.slots.get(handle.index as usize)?;
+        (slot.generation == handle.generation).then_some(slot.wheel.as_ref()?)
+    }
+
+    /// The wheel of `handle`, mutably.
+    pub fn get_mut(&mut self, handle: WheelHandle) -> Option<&mut Wheel> {
+        let slot = self.slots.get_mut(handle.index as usize)?;
+        if slot.generation != handle.generation {
+            return None;
+        }
+        slot.wheel.as_mut()
+    }
+
+    /// The wheel registered for `collider`.
+    pub fn handle_of(&self, collider: ColliderHandle) -> Option<WheelHandle> {
+        self.by_collider.get(&collider).copied()
+    }
+
+    /// Whether `collider` is a wheel.
+    pub fn is_wheel_collider(&self, collider: ColliderHandle) -> bool {
+        self.by_collider.contains_key(&collider)
+    }
+
+    /// Every wheel with its handle.
+    pub fn iter(&self) -> impl Iterator<Item = (WheelHandle, &Wheel)> {
+        self.slots.iter().enumerate().filter_map(|(i, s)| {
+            let handle = WheelHandle {
+                index: i as u32,
+                generation: s.generation,
+            };
+            s.wheel.as_ref().map(|w| (handle, w))
+        })
+    }
+
+    pub(crate) fn iter_mut(&mut self) -> impl Iterator<Item = &mut Wheel> {
+        self.slots.iter_mut().filter_map(|s| s.wheel.as_mut())
+    }
+
+    /// Number of wheels.
+    pub fn len(&self) -> usize {
+        self.by_collider.len()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.by_collider.is_empty()
+    }
+}

@@ -1,0 +1,157 @@
+//! Sinkage: the static sinkage under a slowly applied load, a dropped
+//! wheel settling, and the sinkage on a slope.
+
+mod common;
+
+use common::*;
+use rapier_terramech::{Terramech, WheelBuilder};
+use rapier3d::prelude::*;
+use terramech::{Decomposition, Model, Preset, Wheel};
+
+#[test]
+fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
+    let expected = wong_reece()
+        .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
+        .unwrap();
+    // Table 1's absolute theta_m = 0.2 rad: the soil bears nothing until
+    // theta_f passes it, so the wheel starts at rest at that depth instead
+    // of falling onto the soil.
+    let bearing_depth = RADIUS * (1.0 - 0.2f32.cos());
+    for dt in [0.001, 1.0 / 60.0] {
+        let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS - bearing_depth);
+        // Gravity ramps from 0 to g over 4 s, then holds for 1 s.
+        let steps = (5.0 / dt) as usize;
+        for k in 0..steps {
+            let t = k as f32 * dt;
+            rig.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
+            rig.step();
+        }
+        let z = f64::from(rig.telemetry().sinkage);
+        assert!(
+            (z - expected).abs() < 0.01 * expected,
+            "dt {dt}: sinkage {z} vs {expected}"
+        );
+        let normal = rig
+            .telemetry()
+            .component(rapier_terramech::Component::Normal)
+            .applied;
+        assert!(
+            (f64::from(normal) - LOAD).abs() < 0.01 * LOAD,
+            "dt {dt}: normal {normal}"
+        );
+    }
+}
+
+#[test]
+fn dropped_wheel_settles_without_oscillation_or_creep() {
+    for dt in [0.001, 1.0 / 60.0] {
+        let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS + 0.05);
+        let mut heights = Vec::new();
+        let mut max_rise = 0.0f32;
+        for _ in 0..(3.0 / dt) as usize {
+            rig.step();
+            if rig.telemetry().in_contact {
+                max_rise = max_rise.max(rig.vz());
+            }
+            heights.push(rig.height());
+        }
+        // The soil only yields: the wheel never bounces back up.
+        assert!(max_rise < 1e-3, "dt {dt}: rose at {max_rise} m/s");
+        let last_second = &heights[heights.len() - (1.0 / dt) as usize..];
+        let creep = last_second.first().unwrap() - last_second.last().unwrap();
+        assert!(
+            creep.abs() < 1e-5,
+            "dt {dt}: crept {creep} m in the last second"
+        );
+        let sinkage = f64::from(rig.telemetry().sinkage);
+        let static_z = wong_reece()
+            .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
+            .unwrap();
+        // A drop overshoots the static sinkage, since the soil never springs back.
+        assert!(
+            sinkage > static_z && sinkage < 3.0 * static_z,
+            "dt {dt}: {sinkage} vs static {static_z}"
+        );
+    }
+}
+
+#[test]
+fn cone_index_soil_spring_returns_to_w_over_kz() {
+    let mut rig = Rig::new(
+        cone_index(Decomposition::ForceEquivalent),
+        |w| w,
+        1.0 / 60.0,
+        RADIUS + 0.02,
+    );
+    for _ in 0..300 {
+        rig.step();
+    }
+    let expected = LOAD / 116.18e3;
+    let z = f64::from(rig.telemetry().sinkage);
+    assert!(
+        (z - expected).abs() < 0.01 * expected,
+        "sinkage {z} vs W/k_z {expected}"
+    );
+}
+
+#[test]
+fn sinkage_on_a_15_degree_slope_is_along_the_slope_normal() {
+    let mut bodies = RigidBodySet::new();
+    let mut colliders = ColliderSet::new();
+    let angle = 15f32.to_radians();
+    let rotation = Rotation::from_axis_angle(Vector::Y, angle);
+    let normal = rotation * Vector::Z;
+    let slope = colliders.insert(
+        ColliderBuilder::cuboid(50.0, 50.0, 1.0).position(Pose::from_parts(-normal, rotation)),
+    );
+    let centre = normal * (RADIUS - 0.03);
+    let body = bodies.insert(RigidBodyBuilder::dynamic().translation(centre));
+    let collider = colliders.insert_with_parent(ColliderBuilder::ball(RADIUS), body, &mut bodies);
+    let mut plugin = Terramech::new();
+    plugin.soils.insert(
+        slope,
+        Model::WongReece(Preset::DrySand.soil().wong_reece.unwrap()),
+    );
+    let wheel = WheelBuilder::new(collider, RADIUS, WIDTH).build().unwrap();
+    let handle = plugin.wheels.insert(wheel, &mut colliders, &mut bodies);
+    let mut pipeline = PhysicsPipeline::new();
+    let (mut islands, mut broad, mut narrow) = (
+        IslandManager::new(),
+        BroadPhaseBvh::new(),
+        NarrowPhase::new(),
+    );
+    let (mut joints, mut multibody, mut ccd) = (
+        ImpulseJointSet::new(),
+        MultibodyJointSet::new(),
+        CCDSolver::new(),
+    );
+    let params = IntegrationParameters::default();
+    // One step builds the broad-phase pairs; hold the body still and read
+    // the next pre-step at the known pose.
+    plugin.step(
+        &mut pipeline,
+        Vector::ZERO,
+        &params,
+        &mut islands,
+        &mut broad,
+        &mut narrow,
+        &mut bodies,
+        &mut colliders,
+        &mut joints,
+        &mut multibody,
+        &mut ccd,
+        &(),
+        &(),
+    );
+    bodies[body].set_translation(centre, true);
+    bodies[body].set_linvel(Vector::ZERO, true);
+    plugin.pre_step(&params, &mut bodies, &colliders, &narrow, &mut joints);
+    let t = *plugin.wheels.get(handle).unwrap().telemetry();
+    assert!(t.in_contact);
+    assert!((t.sinkage - 0.03).abs() < 1e-5, "sinkage {}", t.sinkage);
+    assert!(
+        (t.normal_ws - normal).length() < 1e-5,
+        "normal {:?}",
+        t.normal_ws
+    );
+}
