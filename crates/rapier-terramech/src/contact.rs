@@ -32,13 +32,12 @@ pub(crate) struct ContactFrame {
 pub(crate) fn contact_with(
     handle: ColliderHandle,
     collider: &Collider,
+    pose_ws: &Pose,
     centre_ws: Vector,
     axle_ws: Vector,
     radius: f32,
 ) -> Option<ContactFrame> {
-    let projection = collider
-        .shape()
-        .project_point(collider.position(), centre_ws, false);
+    let projection = collider.shape().project_point(pose_ws, centre_ws, false);
     let offset = centre_ws - projection.point;
     let distance = offset.length();
     if !distance.is_finite() || distance < 1e-6 * radius {
@@ -67,4 +66,17 @@ pub(crate) fn contact_with(
         lateral_ws: normal_ws.cross(forward_ws),
         point_ws: centre_ws - normal_ws * radius,
     })
+}
+
+/// A collider's pose from its body's current pose: the collider's own pose
+/// is only synchronised by the next pipeline step, so a body the user just
+/// moved would otherwise be read where it was.
+pub(crate) fn collider_pose_ws(collider: &Collider, bodies: &RigidBodySet) -> Pose {
+    match (
+        collider.parent().and_then(|h| bodies.get(h)),
+        collider.position_wrt_parent(),
+    ) {
+        (Some(body), Some(local)) => *body.position() * *local,
+        _ => *collider.position(),
+    }
 }

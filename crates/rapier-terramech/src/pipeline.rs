@@ -4,7 +4,7 @@ use rapier3d::math::{Matrix, Pose, Rotation};
 use rapier3d::prelude::*;
 use terramech::{Model, Slip};
 
-use crate::contact::{ContactFrame, contact_with};
+use crate::contact::{ContactFrame, collider_pose_ws, contact_with};
 use crate::hooks::TerramechHooks;
 use crate::soil::SoilSet;
 use crate::wheel::{
@@ -391,7 +391,7 @@ impl WheelState {
         if !body.is_dynamic() || body.is_sleeping() || !body.is_enabled() {
             return None;
         }
-        let centre_ws = collider.position().translation;
+        let centre_ws = collider_pose_ws(collider, bodies).translation;
         let axle_ws = body.position().rotation * wheel.axle_local;
         if !finite_vector(centre_ws) || !finite_vector(axle_ws) {
             return None;
@@ -408,7 +408,10 @@ impl WheelState {
             else {
                 continue;
             };
-            if let Some(frame) = contact_with(other, soil_collider, centre_ws, axle_ws, radius) {
+            let pose = collider_pose_ws(soil_collider, bodies);
+            if let Some(frame) =
+                contact_with(other, soil_collider, &pose, centre_ws, axle_ws, radius)
+            {
                 if best.as_ref().is_none_or(|(b, _)| frame.sinkage > b.sinkage) {
                     best = Some((frame, *model));
                 }

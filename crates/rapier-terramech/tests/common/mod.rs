@@ -48,7 +48,7 @@ impl Rig {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let ground = colliders.insert(
-            ColliderBuilder::cuboid(500.0, 5.0, 1.0).translation(Vector::new(0.0, 0.0, -1.0)),
+            ColliderBuilder::cuboid(5000.0, 5.0, 1.0).translation(Vector::new(0.0, 0.0, -1.0)),
         );
         let body = bodies.insert(
             RigidBodyBuilder::dynamic()

@@ -1,0 +1,187 @@
+//! The paper's section 4: the steady states of 4.2 against the foundation's
+//! steady-state prediction, and the explicit/implicit comparison of 4.1.
+
+mod common;
+
+use common::*;
+use rapier_terramech::{ApplicationMode, Regularization};
+use terramech::steady::{Actuation, single_wheel_steady_state};
+use terramech::{Decomposition, Model, Support, Wheel};
+
+/// Runs the section 4.2 rig: eq. (19) actuation with `t_max`, pull `pull`,
+/// from rest at the static sinkage, for `seconds`.
+fn run_42(model: Model, t_max: f32, pull: f32, dt: f32, regularized: bool, seconds: f32) -> Rig {
+    let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
+    let reg = if regularized {
+        Regularization::ALL
+    } else {
+        Regularization::default()
+    };
+    let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0);
+    let actuation = Actuation::paper(f64::from(t_max)).unwrap();
+    rig.pull = pull;
+    for _ in 0..(seconds / dt) as usize {
+        rig.torque = actuation.torque(f64::from(rig.omega())) as f32;
+        rig.step();
+        assert!(rig.vx().is_finite() && rig.omega().is_finite());
+    }
+    rig
+}
+
+fn assert_steady(rig: &Rig, model: &Model, support: Support, t_max: f64, pull: f64, what: &str) {
+    let wheel = Wheel::paper();
+    let predicted = single_wheel_steady_state(
+        model,
+        &wheel,
+        support,
+        pull,
+        &Actuation::paper(t_max).unwrap(),
+    )
+    .unwrap();
+    let slip = 1.0 - f64::from(rig.vx()) / (f64::from(RADIUS) * f64::from(rig.omega()));
+    let checks = [
+        ("slip", slip, predicted.point.slip),
+        ("omega", f64::from(rig.omega()), predicted.omega),
+        ("v_x", f64::from(rig.vx()), predicted.vx),
+    ];
+    for (name, got, want) in checks {
+        assert!(
+            (got - want).abs() < 0.01 * want.abs(),
+            "{what}: {name} {got} vs predicted {want}"
+        );
+    }
+}
+
+#[test]
+fn cone_index_runs_reach_the_predicted_steady_state() {
+    let cases = [
+        (Decomposition::ForceEquivalent, 250.0, 250.0),
+        (Decomposition::TorqueEquivalent, 150.0, 150.0),
+    ];
+    for (decomposition, t_max, pull) in cases {
+        for dt in [0.001, 0.016] {
+            for regularized in [false, true] {
+                let model = cone_index(decomposition);
+                let rig = run_42(model, t_max, pull, dt, regularized, 20.0);
+                let what = format!("{decomposition:?} dt {dt} regularized {regularized}");
+                assert_steady(
+                    &rig,
+                    &model,
+                    Support::Load(LOAD),
+                    f64::from(t_max),
+                    f64::from(pull),
+                    &what,
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn wong_reece_run_reaches_the_steady_state_at_the_sinkage_it_reached() {
+    for dt in [0.001, 0.016] {
+        for regularized in [false, true] {
+            let model = wong_reece();
+            // The wheel spins up for about a minute before eq. (19) holds it.
+            let rig = run_42(model, 150.0, 150.0, dt, regularized, 90.0);
+            let z = f64::from(rig.telemetry().sinkage);
+            let what = format!("Wong-Reece dt {dt} regularized {regularized}");
+            assert_steady(&rig, &model, Support::Sinkage(z), 150.0, 150.0, &what);
+        }
+    }
+}
+
+/// The same system of forces gives the same motion (the paper's section
+/// 4.2), regularized at both steps and non-regularized at 1 ms. At 16 ms the
+/// non-regularized torque-equivalent run oscillates at the start (the
+/// paper's Fig. 6 shows such oscillations), so its trajectory is not
+/// claimed; its steady state is, in the test above.
+#[test]
+fn force_and_torque_equivalent_runs_give_the_same_motion() {
+    for (dt, regularized) in [(0.001, false), (0.001, true), (0.016, true)] {
+        let reg = if regularized {
+            Regularization::ALL
+        } else {
+            Regularization::default()
+        };
+        let run = |d| {
+            let mut out = Vec::new();
+            let model = cone_index(d);
+            let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
+            let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0);
+            let actuation = Actuation::paper(150.0).unwrap();
+            rig.pull = 150.0;
+            for _ in 0..(10.0 / dt) as usize {
+                rig.torque = actuation.torque(f64::from(rig.omega())) as f32;
+                rig.step();
+                out.push((rig.vx(), rig.omega()));
+            }
+            out
+        };
+        let (force, torque) = (
+            run(Decomposition::ForceEquivalent),
+            run(Decomposition::TorqueEquivalent),
+        );
+        let scale = force.iter().map(|p| p.0.abs()).fold(0.0, f32::max);
+        let spin = force.iter().map(|p| p.1.abs()).fold(0.0, f32::max);
+        for (a, b) in force.iter().zip(&torque) {
+            assert!(
+                (a.0 - b.0).abs() < 0.01 * scale,
+                "dt {dt}: v_x {} vs {}",
+                a.0,
+                b.0
+            );
+            assert!(
+                (a.1 - b.1).abs() < 0.01 * spin,
+                "dt {dt}: omega {} vs {}",
+                a.1,
+                b.1
+            );
+        }
+    }
+}
+
+/// Section 4.1: T_a = 150 N m, F_p = 0, Wong-Reece, from 1 cm above the
+/// static sinkage. Returns the peak-to-peak vertical velocity over the last
+/// second and whether every value stayed finite.
+fn run_41(mode: ApplicationMode, dt: f32) -> (f32, bool) {
+    let z0 = wong_reece()
+        .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
+        .unwrap() as f32;
+    let mut rig = Rig::new(wong_reece(), |w| w.mode(mode), dt, RADIUS - z0 + 0.01);
+    rig.torque = 150.0;
+    let steps = (4.0 / dt) as usize;
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for k in 0..steps {
+        rig.step();
+        if !(rig.vz().is_finite() && rig.height().is_finite()) {
+            return (f32::INFINITY, false);
+        }
+        if k >= steps - (1.0 / dt) as usize {
+            lo = lo.min(rig.vz());
+            hi = hi.max(rig.vz());
+        }
+    }
+    (hi - lo, true)
+}
+
+#[test]
+fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not() {
+    for dt in [0.001, 0.016] {
+        let (explicit, _) = run_41(ApplicationMode::Explicit { damping_ratio: 0.0 }, dt);
+        let (damped, damped_finite) = run_41(ApplicationMode::Explicit { damping_ratio: 0.1 }, dt);
+        let (implicit, implicit_finite) = run_41(ApplicationMode::Implicit, dt);
+        println!(
+            "dt {dt}: vertical velocity peak-to-peak explicit {explicit}, damped {damped}, implicit {implicit}"
+        );
+        assert!(
+            implicit_finite && implicit < 1e-3,
+            "dt {dt}: implicit {implicit}"
+        );
+        assert!(
+            damped_finite && damped < 0.05,
+            "dt {dt}: damped explicit {damped}"
+        );
+        assert!(explicit > 0.1, "dt {dt}: undamped explicit {explicit}");
+    }
+}
