@@ -137,10 +137,6 @@ fn finite_or_zero(v: f32) -> f32 {
     if v.is_finite() { v } else { 0.0 }
 }
 
-fn finite_vector(v: Vector) -> bool {
-    v.is_finite()
-}
-
 impl Terramech {
     /// An empty plugin with default settings.
     pub fn new() -> Self {
@@ -393,7 +389,7 @@ impl WheelState {
         }
         let centre_ws = collider_pose_ws(collider, bodies).translation;
         let axle_ws = body.position().rotation * wheel.axle_local;
-        if !finite_vector(centre_ws) || !finite_vector(axle_ws) {
+        if !centre_ws.is_finite() || !axle_ws.is_finite() {
             return None;
         }
         let radius = wheel.radius();
@@ -411,10 +407,9 @@ impl WheelState {
             let pose = collider_pose_ws(soil_collider, bodies);
             if let Some(frame) =
                 contact_with(other, soil_collider, &pose, centre_ws, axle_ws, radius)
+                && best.as_ref().is_none_or(|(b, _)| frame.sinkage > b.sinkage)
             {
-                if best.as_ref().is_none_or(|(b, _)| frame.sinkage > b.sinkage) {
-                    best = Some((frame, *model));
-                }
+                best = Some((frame, *model));
             }
         }
         let (contact, model) = best?;
@@ -485,15 +480,20 @@ impl WheelState {
                     upper: normal as f32,
                     ..Row::default()
                 };
-                // The tangent stiffness dF_n/dz for explicit damping.
-                let dz = 1e-4 * r;
-                let stiffer = soil
-                    .reaction(geometry, (sinkage + dz).min(r), slip.ratio)
-                    .normal;
-                let below = soil
-                    .reaction(geometry, (sinkage - dz).max(0.0), slip.ratio)
-                    .normal;
-                let k = (stiffer - below) / ((sinkage + dz).min(r) - (sinkage - dz).max(0.0));
+                // The tangent stiffness dF_n/dz, needed only for explicit
+                // damping.
+                let damped = matches!(
+                    wheel.mode,
+                    ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
+                );
+                let k = if damped {
+                    let above = (sinkage + 1e-4 * r).min(r);
+                    let below = (sinkage - 1e-4 * r).max(0.0);
+                    let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
+                    (normal(above) - normal(below)) / (above - below)
+                } else {
+                    0.0
+                };
                 (desired, full, None, k)
             }
             Model::ConeIndex(soil, decomposition) => {
@@ -663,7 +663,7 @@ fn apply(
     point_ws: Vector,
     torque: Vector,
 ) {
-    if !finite_vector(force) || !finite_vector(torque) {
+    if !force.is_finite() || !torque.is_finite() {
         return;
     }
     for (handle, sign) in [(wheel_body, 1.0), (terrain_body, -1.0)] {
@@ -725,6 +725,9 @@ fn ensure_joints(
     joints
 }
 
+/// A joint, its anchor and the rows it carries.
+type AnchoredRows<'a> = (ImpulseJointHandle, Vector, &'a [(JointAxis, Row)]);
+
 /// Writes the rows into the joints: frames at the step-start pose (X along
 /// the heading, Y along the normal, Z = X x Y against the spin axis) and one
 /// force-based motor per row.
@@ -757,7 +760,7 @@ fn write_joints(
         (JointAxis::LinX, r[Component::Traction as usize]),
         (JointAxis::LinZ, r[Component::Lateral as usize]),
     ];
-    let anchored: [(ImpulseJointHandle, Vector, &[(JointAxis, Row)]); 2] = [
+    let anchored: [AnchoredRows<'_>; 2] = [
         (joints.centre, state.centre_ws, &centre_rows),
         (joints.rim, c.point_ws, &rim_rows),
     ];
