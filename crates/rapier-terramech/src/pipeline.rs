@@ -519,7 +519,7 @@ impl WheelState {
                 };
                 let desired = evaluate(slip.ratio);
                 let full = evaluate(slip.direction.signum());
-                let bn = soil.evaluate(geometry, load, slip.ratio).mobility_number;
+                let bn = soil.mobility_number(geometry, load);
                 (desired, full, bn.is_finite().then_some(bn as f32), k_z)
             }
         };
