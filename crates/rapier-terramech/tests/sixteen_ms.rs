@@ -117,20 +117,12 @@ fn slipping_rig(dt: f32, omega: f32, stepping: SteppingStrategy) -> Rig {
         RADIUS - z0,
     )
     .strategy(stepping);
-    rig.torque = 150.0;
-    // One step at rest builds the broad-phase pairs.
-    let torque = rig.torque;
-    rig.torque = 0.0;
-    let gravity = rig.gravity;
+    // One step at rest builds the broad-phase pairs; then the wheel is put
+    // back at equilibrium, spinning, with the motor on.
     rig.step();
-    rig.gravity = gravity;
-    rig.torque = torque;
-    let b = &mut rig.bodies[rig.body];
-    b.set_translation(rapier3d::math::Vector::new(0.0, 0.0, RADIUS - z0), true);
+    rig.bodies[rig.body].set_translation(rapier3d::math::Vector::new(0.0, 0.0, RADIUS - z0), true);
     rig.set_velocity(0.0, omega);
-    let b = &mut rig.bodies[rig.body];
-    b.set_linvel(rapier3d::math::Vector::ZERO, true);
-    b.set_angvel(rapier3d::math::Vector::new(0.0, omega, 0.0), true);
+    rig.torque = 150.0;
     rig
 }
 
