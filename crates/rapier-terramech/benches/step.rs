@@ -24,16 +24,20 @@ struct World {
     plugin: Terramech,
 }
 
-/// A 116 kg wheel at rest on a ground box, as soil or rigid (at rest so that
-/// millions of benchmark steps keep it on the ground).
+/// A 116 kg wheel at rest on a ground box, as soil or rigid, free to spin
+/// about its axle only (as on a chassis: a lone round wheel is neutrally
+/// stable about its heading and tips over within a benchmark's millions of
+/// steps).
 fn world(soil: bool, stepping: SteppingStrategy) -> World {
     let mut bodies = RigidBodySet::new();
     let mut colliders = ColliderSet::new();
     let ground = colliders
-        .insert(ColliderBuilder::cuboid(1e4, 5.0, 1.0).translation(Vector::new(0.0, 0.0, -1.0)));
+        .insert(ColliderBuilder::cuboid(1e4, 1e4, 1.0).translation(Vector::new(0.0, 0.0, -1.0)));
     let body = bodies.insert(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(0.0, 0.0, 0.25))
+            .enabled_rotations(false, true, false)
+            .gyroscopic_forces_enabled(false)
             .can_sleep(false),
     );
     let wheel = colliders.insert_with_parent(

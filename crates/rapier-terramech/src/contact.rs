@@ -53,11 +53,14 @@ pub(crate) fn contact_with(
     }
     let forward = axle_ws.cross(normal_ws);
     let length = forward.length();
-    // An axle along the normal (wheel lying flat) has no rolling direction.
-    if length < 1e-3 {
-        return None;
-    }
-    let forward_ws = forward / length;
+    // An axle along the normal (a wheel lying flat) has no rolling direction;
+    // any tangent keeps the soil carrying it rather than letting it fall
+    // through.
+    let forward_ws = if length < 1e-3 {
+        normal_ws.any_orthonormal_vector()
+    } else {
+        forward / length
+    };
     Some(ContactFrame {
         soil: handle,
         sinkage: depth,

@@ -155,3 +155,16 @@ fn telemetry_reports_bounds_and_the_applied_normal() {
     );
     assert!((t.normal_ws - Vector::Z).length() < 1e-5);
 }
+
+#[test]
+fn wheel_lying_flat_is_still_carried_by_the_soil() {
+    // Axle along the soil normal: the wheel has no rolling direction.
+    let mut rig = Rig::new(wong_reece(), |w| w.axle(Vector::Z), 1.0 / 60.0, RADIUS + 0.05);
+    for _ in 0..180 {
+        rig.step();
+    }
+    assert!(rig.telemetry().in_contact);
+    let height = rig.height();
+    assert!(height > 0.0 && height < RADIUS, "centre at {height}");
+    assert!(rig.vz().abs() < 1e-3, "still moving at {}", rig.vz());
+}
