@@ -159,7 +159,12 @@ fn telemetry_reports_bounds_and_the_applied_normal() {
 #[test]
 fn wheel_lying_flat_is_still_carried_by_the_soil() {
     // Axle along the soil normal: the wheel has no rolling direction.
-    let mut rig = Rig::new(wong_reece(), |w| w.axle(Vector::Z), 1.0 / 60.0, RADIUS + 0.05);
+    let mut rig = Rig::new(
+        wong_reece(),
+        |w| w.axle(Vector::Z),
+        1.0 / 60.0,
+        RADIUS + 0.05,
+    );
     for _ in 0..180 {
         rig.step();
     }
