@@ -1,7 +1,9 @@
-//! Helpers shared by the workspace's examples: command-line failure and
-//! PNG plots. Not a public API.
+//! Helpers shared by the workspace's examples and tests: command-line
+//! failure, PNG plots and the four-wheel rover. Not a public API.
 
 pub mod plot;
+pub mod rover;
+pub mod world;
 
 use std::fmt::Display;
 use std::process::ExitCode;

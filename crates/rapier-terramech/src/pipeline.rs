@@ -468,61 +468,72 @@ impl WheelState {
             .atan2(self.u_forward.abs().max(settings.slip_speed_floor));
         let u_normal = f64::from(self.u_normal);
         let mut normal_row;
-        let (desired, full_slip, mobility_number, tangent_stiffness) = match &self.model {
-            Model::WongReece(soil) => {
-                let evaluate =
-                    |i: f64| soil.reaction(geometry, sinkage, i).mirrored(slip.direction);
-                let desired = evaluate(slip.ratio);
-                let full = evaluate(slip.direction.signum());
-                let normal = desired.normal.max(0.0);
-                normal_row = Row {
-                    lower: 0.0,
-                    upper: normal as f32,
-                    ..Row::default()
-                };
-                // The tangent stiffness dF_n/dz, needed only for explicit
-                // damping.
-                let damped = matches!(
-                    wheel.mode,
-                    ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
-                );
-                let k = if damped {
-                    let above = (sinkage + 1e-4 * r).min(r);
-                    let below = (sinkage - 1e-4 * r).max(0.0);
-                    let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
-                    (normal(above) - normal(below)) / (above - below)
-                } else {
-                    0.0
-                };
-                (desired, full, None, k)
-            }
-            Model::ConeIndex(soil, decomposition) => {
-                let p = soil.params();
-                let (k_z, d_z) = (p.stiffness_kz, p.damping_dz);
-                // Implicit spring-damper: F = k_z z^(k+1) - d_z u_n with
-                // z^(k+1) = z^k - h u_n is the regularized row
-                // F = -D (u_n - u_R), D = k_z h + d_z, u_R = k_z z^k / D.
-                let h = f64::from(substep_dt);
-                let d = k_z * h + d_z;
-                let upper = k_z * (sinkage + r) + d_z * u_normal.abs();
-                normal_row = Row {
-                    lower: 0.0,
-                    upper: upper as f32,
-                    damping: d as f32,
-                    target: (k_z * sinkage / d) as f32,
-                };
-                let load = (k_z * sinkage - d_z * u_normal).max(0.0);
-                let evaluate = |i: f64| {
-                    soil.evaluate(geometry, load, i)
-                        .reaction(*decomposition, r, load)
-                        .mirrored(slip.direction)
-                };
-                let desired = evaluate(slip.ratio);
-                let full = evaluate(slip.direction.signum());
-                let bn = soil.mobility_number(geometry, load);
-                (desired, full, bn.is_finite().then_some(bn as f32), k_z)
-            }
-        };
+        let (desired, full_slip, mobility_number, tangent_stiffness, arc, shear_k) =
+            match &self.model {
+                Model::WongReece(soil) => {
+                    let evaluate =
+                        |i: f64| soil.reaction(geometry, sinkage, i).mirrored(slip.direction);
+                    let desired = evaluate(slip.ratio);
+                    let full = evaluate(slip.direction.signum());
+                    let normal = desired.normal.max(0.0);
+                    normal_row = Row {
+                        lower: 0.0,
+                        upper: normal as f32,
+                        ..Row::default()
+                    };
+                    // The tangent stiffness dF_n/dz, needed only for explicit
+                    // damping.
+                    let damped = matches!(
+                        wheel.mode,
+                        ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
+                    );
+                    let k = if damped {
+                        let above = (sinkage + 1e-4 * r).min(r);
+                        let below = (sinkage - 1e-4 * r).max(0.0);
+                        let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
+                        (normal(above) - normal(below)) / (above - below)
+                    } else {
+                        0.0
+                    };
+                    let angles = soil.contact_angles(geometry, sinkage, slip.ratio);
+                    let arc = r * (angles.theta_f - angles.theta_r);
+                    (desired, full, None, k, arc, soil.params().shear_modulus_k)
+                }
+                Model::ConeIndex(soil, decomposition) => {
+                    let p = soil.params();
+                    let (k_z, d_z) = (p.stiffness_kz, p.damping_dz);
+                    // Implicit spring-damper: F = k_z z^(k+1) - d_z u_n with
+                    // z^(k+1) = z^k - h u_n is the regularized row
+                    // F = -D (u_n - u_R), D = k_z h + d_z, u_R = k_z z^k / D.
+                    let h = f64::from(substep_dt);
+                    let d = k_z * h + d_z;
+                    let upper = k_z * (sinkage + r) + d_z * u_normal.abs();
+                    normal_row = Row {
+                        lower: 0.0,
+                        upper: upper as f32,
+                        damping: d as f32,
+                        target: (k_z * sinkage / d) as f32,
+                    };
+                    let load = (k_z * sinkage - d_z * u_normal).max(0.0);
+                    let evaluate = |i: f64| {
+                        soil.evaluate(geometry, load, i)
+                            .reaction(*decomposition, r, load)
+                            .mirrored(slip.direction)
+                    };
+                    let desired = evaluate(slip.ratio);
+                    let full = evaluate(slip.direction.signum());
+                    let bn = soil.mobility_number(geometry, load);
+                    let arc = r * geometry.entry_angle(sinkage);
+                    (
+                        desired,
+                        full,
+                        bn.is_finite().then_some(bn as f32),
+                        k_z,
+                        arc,
+                        CONE_INDEX_LATERAL_SHEAR_K,
+                    )
+                }
+            };
         let values = [
             desired.normal,
             desired.traction,
@@ -552,9 +563,23 @@ impl WheelState {
                 Row::hard_symmetric(desired as f32)
             }
         };
-        // Lateral: the soil's full-slip shear capacity at this sinkage,
-        // taken as isotropic (the longitudinal traction at slip 1).
-        let lateral_capacity = full_slip.traction.abs() as f32;
+        // Lateral: Janosi-Hanamoto shear along the lateral shear
+        // displacement j_y = r (1 - i)(theta_f - theta) tan(beta) (Ishigami
+        // et al. 2007, J. Field Robotics 24(3)), averaged over the arc, with
+        // the soil's full-slip shear capacity (the longitudinal traction at
+        // slip 1, taken as isotropic) as its limit. A spinning wheel
+        // (i -> 1) loses lateral grip, which lets skid steering turn; a wheel
+        // at rest holds its full capacity, which parks it on a side slope.
+        let capacity = full_slip.traction.abs();
+        let floor_speed = f64::from(settings.slip_speed_floor);
+        let tan_beta =
+            f64::from(self.u_lateral).abs() / f64::from(self.u_forward).abs().max(floor_speed);
+        let j_max = arc * (1.0 - slip.ratio) * tan_beta;
+        let moving = f64::from(self.u_forward).abs().max(rim_speed.abs());
+        let hold = (2.0 - moving / floor_speed).clamp(0.0, 1.0);
+        let lateral_force = capacity * mean_shear_fraction(j_max / shear_k);
+        let lateral_bound = capacity * mean_shear_fraction(j_max / shear_k).max(hold);
+        let lateral_desired = -(lateral_force * f64::from(self.u_lateral.signum())) as f32;
         let rows = [
             normal_row,
             row(
@@ -575,7 +600,7 @@ impl WheelState {
                 full_slip.residual_torque,
                 self.spin,
             ),
-            Row::hard_symmetric(lateral_capacity),
+            Row::hard_symmetric(lateral_bound as f32),
         ];
         let explicit = match wheel.mode {
             ApplicationMode::Explicit { damping_ratio } => {
@@ -586,8 +611,9 @@ impl WheelState {
                     traction: desired.traction as f32,
                     compaction: desired.compaction as f32,
                     residual_torque: desired.residual_torque as f32,
-                    lateral: -lateral_capacity
-                        * (f64::from(self.u_rim_lateral) / floor).clamp(-1.0, 1.0) as f32,
+                    lateral: -(lateral_bound
+                        * (f64::from(self.u_rim_lateral) / floor).clamp(-1.0, 1.0))
+                        as f32,
                 }
             }
             ApplicationMode::Implicit => ExplicitForces::default(),
@@ -597,7 +623,7 @@ impl WheelState {
             desired.traction as f32,
             desired.compaction as f32,
             desired.residual_torque as f32,
-            explicit.lateral,
+            lateral_desired,
         ];
         let mut components = [ComponentTelemetry::default(); 5];
         for (k, c) in components.iter_mut().enumerate() {
@@ -633,6 +659,21 @@ impl WheelState {
                 components,
             },
         })
+    }
+}
+
+/// Shear deformation modulus K \[m\] assumed for the lateral shear of a
+/// cone-index soil, which has none: 10 mm, the value public simulation code
+/// assumes for dry sand (gz-terramechanics).
+const CONE_INDEX_LATERAL_SHEAR_K: f64 = 0.01;
+
+/// The mean of 1 - exp(-s) over s in [0, x]: Janosi-Hanamoto shear averaged
+/// over a shear displacement growing linearly from 0 to x K along the arc.
+fn mean_shear_fraction(x: f64) -> f64 {
+    if x < 1e-6 {
+        0.5 * x
+    } else {
+        1.0 + (-x).exp_m1() / x
     }
 }
 

@@ -1,0 +1,150 @@
+//! The four-wheel rover of the demo and the benchmarks, in a plain Rapier
+//! world (z up, heading +x): a chassis box and four driven wheels on
+//! revolute joints, each wheel a soil wheel of the plugin.
+
+use rapier_terramech::{ApplicationMode, Terramech, WheelBuilder, WheelHandle};
+use rapier3d::prelude::*;
+
+/// The rover's dimensions and masses (SI). The default carries about the
+/// paper's quarter-vehicle load, 116 kg, on each wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoverSpec {
+    /// Chassis half-extents \[m\].
+    pub chassis_half_extents: Vector,
+    /// Chassis mass \[kg\].
+    pub chassis_mass: f32,
+    /// Wheel radius \[m\].
+    pub wheel_radius: f32,
+    /// Wheel width \[m\].
+    pub wheel_width: f32,
+    /// Wheel mass \[kg\].
+    pub wheel_mass: f32,
+    /// Distance between front and rear axles \[m\].
+    pub wheelbase: f32,
+    /// Distance between left and right wheel centres \[m\].
+    pub track: f32,
+}
+
+impl Default for RoverSpec {
+    fn default() -> Self {
+        Self {
+            chassis_half_extents: Vector::new(0.7, 0.5, 0.15),
+            chassis_mass: 400.0,
+            wheel_radius: 0.2794,
+            wheel_width: 0.25,
+            wheel_mass: 16.0,
+            // Skid steering turns only when the traction's yaw moment
+            // (track / 2) beats the lateral rows' (wheelbase / 2), so the
+            // track is the wider.
+            wheelbase: 1.0,
+            track: 1.4,
+        }
+    }
+}
+
+/// A spawned rover.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rover {
+    /// The chassis body.
+    pub chassis: RigidBodyHandle,
+    /// Wheel bodies: front-left, front-right, rear-left, rear-right.
+    pub wheel_bodies: [RigidBodyHandle; 4],
+    /// The wheels in the plugin, in the same order.
+    pub wheels: [WheelHandle; 4],
+    /// The wheel colliders, in the same order.
+    pub wheel_colliders: [ColliderHandle; 4],
+}
+
+impl Rover {
+    /// Spawns a rover with its wheels' lowest points on the plane z = 0 of
+    /// `pose`, heading along the pose's x.
+    pub fn spawn(
+        spec: &RoverSpec,
+        pose: Pose,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+        impulse_joints: &mut ImpulseJointSet,
+        plugin: &mut Terramech,
+        mode: ApplicationMode,
+    ) -> Self {
+        let axle_height = spec.wheel_radius;
+        let chassis_offset = Vector::new(0.0, 0.0, axle_height + 0.1);
+        let chassis = bodies.insert(
+            RigidBodyBuilder::dynamic().pose(pose * Pose::from_translation(chassis_offset)),
+        );
+        colliders.insert_with_parent(
+            ColliderBuilder::cuboid(
+                spec.chassis_half_extents.x,
+                spec.chassis_half_extents.y,
+                spec.chassis_half_extents.z,
+            )
+            .mass(spec.chassis_mass),
+            chassis,
+            bodies,
+        );
+        let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+        let corners = [
+            Vector::new(hx, hy, 0.0),
+            Vector::new(hx, -hy, 0.0),
+            Vector::new(-hx, hy, 0.0),
+            Vector::new(-hx, -hy, 0.0),
+        ];
+        let mut wheel_bodies = [chassis; 4];
+        let mut wheel_colliders = [ColliderHandle::invalid(); 4];
+        let mut wheels = Vec::with_capacity(4);
+        for (k, corner) in corners.into_iter().enumerate() {
+            let centre = Vector::new(corner.x, corner.y, axle_height);
+            let body = bodies
+                .insert(RigidBodyBuilder::dynamic().pose(pose * Pose::from_translation(centre)));
+            // The rigid shape (used against non-soil colliders) is a
+            // cylinder along the axle; Rapier's cylinders run along y.
+            let collider = colliders.insert_with_parent(
+                ColliderBuilder::cylinder(0.5 * spec.wheel_width, spec.wheel_radius)
+                    .mass(spec.wheel_mass)
+                    .friction(0.8),
+                body,
+                bodies,
+            );
+            let joint = RevoluteJointBuilder::new(Vector::Y)
+                .local_anchor1(centre - chassis_offset)
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false);
+            impulse_joints.insert(chassis, body, joint, true);
+            let wheel = WheelBuilder::new(collider, spec.wheel_radius, spec.wheel_width)
+                .axle(Vector::Y)
+                .mode(mode)
+                .build()
+                .expect("the rover's wheel parameters are valid");
+            wheels.push(plugin.wheels.insert(wheel, colliders, bodies));
+            wheel_bodies[k] = body;
+            wheel_colliders[k] = collider;
+        }
+        Self {
+            chassis,
+            wheel_bodies,
+            wheels: [wheels[0], wheels[1], wheels[2], wheels[3]],
+            wheel_colliders,
+        }
+    }
+
+    /// Applies motor torques \[N m\] about each wheel's axle (front-left,
+    /// front-right, rear-left, rear-right; positive drives forward), with
+    /// their reactions on the chassis. Replaces the previous call's torques.
+    pub fn drive(&self, bodies: &mut RigidBodySet, torques: [f32; 4]) {
+        let Some(chassis) = bodies.get(self.chassis) else {
+            return;
+        };
+        let axle = chassis.position().rotation * Vector::Y;
+        let total: f32 = torques.iter().sum();
+        if let Some(chassis) = bodies.get_mut(self.chassis) {
+            chassis.reset_torques(true);
+            chassis.add_torque(-axle * total, true);
+        }
+        for (body, torque) in self.wheel_bodies.iter().zip(torques) {
+            if let Some(wheel) = bodies.get_mut(*body) {
+                wheel.reset_torques(true);
+                wheel.add_torque(axle * torque, true);
+            }
+        }
+    }
+}
