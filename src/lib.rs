@@ -2,6 +2,7 @@
 //! failure, PNG plots and the four-wheel rover. Not a public API.
 
 pub mod plot;
+pub mod rig;
 pub mod rover;
 pub mod world;
 

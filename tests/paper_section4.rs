@@ -1,12 +1,10 @@
 //! The paper's section 4: the steady states of 4.2 against the foundation's
 //! steady-state prediction, and the explicit/implicit comparison of 4.1.
 
-mod common;
-
-use common::*;
 use rapier_terramech::{ApplicationMode, Regularization};
 use terramech::steady::{Actuation, single_wheel_steady_state};
 use terramech::{Decomposition, Model, Support, Wheel};
+use terramech_workspace::rig::*;
 
 /// Runs the section 4.2 rig: eq. (19) actuation with `t_max`, pull `pull`,
 /// from rest at the static sinkage, for `seconds`.

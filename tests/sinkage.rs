@@ -1,12 +1,10 @@
 //! Sinkage: the static sinkage under a slowly applied load, a dropped
 //! wheel settling, and the sinkage on a slope.
 
-mod common;
-
-use common::*;
 use rapier_terramech::{Terramech, WheelBuilder};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset, Wheel};
+use terramech_workspace::rig::*;
 
 #[test]
 fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
@@ -23,7 +21,7 @@ fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
         let steps = (5.0 / dt) as usize;
         for k in 0..steps {
             let t = k as f32 * dt;
-            rig.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
+            rig.world.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
             rig.step();
         }
         let z = f64::from(rig.telemetry().sinkage);

@@ -1,12 +1,10 @@
 //! The contact pipeline: rigid contacts stay rigid, the user's hooks still
 //! run, and wheels, soils and bodies come and go without a panic or a NaN.
 
-mod common;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use common::*;
 use rapier3d::prelude::*;
+use terramech_workspace::rig::*;
 
 struct CountingHooks(AtomicUsize);
 
@@ -21,7 +19,7 @@ impl PhysicsHooks for CountingHooks {
 fn wheel_on_a_rock_that_is_not_soil_contacts_rigidly_and_user_hooks_run() {
     let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS + 0.6);
     // A rock on the ground, rigid, under the wheel; the user hooks it.
-    let rock = rig.colliders.insert(
+    let rock = rig.world.colliders.insert(
         ColliderBuilder::cuboid(1.0, 1.0, 0.25)
             .translation(Vector::new(0.0, 0.0, 0.25))
             .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
@@ -50,13 +48,15 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
         rig.step();
     }
     assert!(rig.telemetry().in_contact);
-    let joints_before = rig.impulse_joints.len();
+    let joints_before = rig.world.impulse_joints.len();
     assert_eq!(joints_before, 2);
-    rig.plugin
+    let w = &mut rig.world;
+    let plugin = w.plugin.as_mut().unwrap();
+    plugin
         .wheels
-        .remove(rig.wheel, &mut rig.impulse_joints)
+        .remove(rig.wheel, &mut w.impulse_joints)
         .unwrap();
-    assert_eq!(rig.impulse_joints.len(), 0);
+    assert_eq!(rig.world.impulse_joints.len(), 0);
     for _ in 0..30 {
         rig.step();
     }
@@ -67,7 +67,8 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
     for _ in 0..30 {
         rig.step();
     }
-    rig.plugin.soils.remove(rig.ground);
+    let ground = rig.ground;
+    rig.plugin_mut().soils.remove(ground);
     for _ in 0..30 {
         rig.step();
     }
@@ -78,30 +79,18 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
     for _ in 0..30 {
         rig.step();
     }
-    rig.bodies.remove(
+    rig.world.bodies.remove(
         rig.body,
-        &mut rig.islands,
-        &mut rig.colliders,
-        &mut rig.impulse_joints,
-        &mut rig.multibody_joints,
+        &mut rig.world.islands,
+        &mut rig.world.colliders,
+        &mut rig.world.impulse_joints,
+        &mut rig.world.multibody_joints,
         true,
     );
+    // The world steps on without the body (the rig's step would apply its
+    // torque to the removed body).
     for _ in 0..30 {
-        rig.plugin.step(
-            &mut rig.pipeline,
-            rig.gravity,
-            &rig.params,
-            &mut rig.islands,
-            &mut rig.broad_phase,
-            &mut rig.narrow_phase,
-            &mut rig.bodies,
-            &mut rig.colliders,
-            &mut rig.impulse_joints,
-            &mut rig.multibody_joints,
-            &mut rig.ccd,
-            &(),
-            &(),
-        );
+        rig.world.step();
     }
     assert!(!rig.telemetry().in_contact);
 
@@ -110,8 +99,12 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
     for _ in 0..30 {
         rig.step();
     }
-    rig.colliders
-        .remove(rig.ground, &mut rig.islands, &mut rig.bodies, true);
+    rig.world.colliders.remove(
+        rig.ground,
+        &mut rig.world.islands,
+        &mut rig.world.bodies,
+        true,
+    );
     for _ in 0..30 {
         rig.step();
     }
@@ -121,7 +114,7 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
 #[test]
 fn airborne_wheel_gets_no_constraint_and_spins_past_the_rapier_cap() {
     let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, 2.0);
-    rig.gravity = Vector::ZERO;
+    rig.world.gravity = Vector::ZERO;
     rig.torque = 50.0;
     for _ in 0..60 {
         rig.step();
@@ -130,7 +123,12 @@ fn airborne_wheel_gets_no_constraint_and_spins_past_the_rapier_cap() {
     // 1 s at 50 N m on 0.6245 kg m^2: 80 rad/s, past (pi/4)/dt = 47 rad/s.
     let omega = rig.omega();
     assert!((omega - 50.0 / INERTIA).abs() < 0.5, "omega {omega}");
-    assert!(rig.impulse_joints.iter().all(|(_, j)| !j.data.is_enabled()));
+    assert!(
+        rig.world
+            .impulse_joints
+            .iter()
+            .all(|(_, j)| !j.data.is_enabled())
+    );
 }
 
 #[test]

@@ -4,85 +4,57 @@ use rapier_terramech::{Terramech, WheelBuilder, WheelHandle};
 use rapier3d::parry::utils::Array2;
 use rapier3d::prelude::*;
 use terramech::{Model, Preset, Wheel};
+use terramech_workspace::world::SoilWorld;
 
 const R: f32 = 0.3;
 const B: f32 = 0.2;
 const M: f32 = 100.0;
 
-struct World {
-    pipeline: PhysicsPipeline,
-    params: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    ccd: CCDSolver,
-    plugin: Terramech,
+/// A y-up world stepped at 60 Hz.
+fn new_world() -> SoilWorld {
+    SoilWorld::new(1.0 / 60.0, true)
 }
 
-impl World {
-    fn new() -> Self {
-        Self {
-            pipeline: PhysicsPipeline::new(),
-            params: IntegrationParameters::default(),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            ccd: CCDSolver::new(),
-            plugin: Terramech::new(),
-        }
-    }
+fn plugin(world: &mut SoilWorld) -> &mut Terramech {
+    world.plugin.as_mut().unwrap()
+}
 
-    /// A wheel (y up, axle along z) with its lowest point at `x`, y = `y`.
-    fn wheel(&mut self, x: f32, y: f32, can_sleep: bool) -> (RigidBodyHandle, WheelHandle) {
-        let body = self.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(x, y + R, 0.0))
-                .enabled_rotations(false, false, true)
-                .gyroscopic_forces_enabled(false)
-                .can_sleep(can_sleep),
-        );
-        let collider = self.colliders.insert_with_parent(
-            ColliderBuilder::ball(R).mass(M),
-            body,
-            &mut self.bodies,
-        );
-        let wheel = WheelBuilder::new(collider, R, B)
-            .axle(Vector::Z)
-            .build()
-            .unwrap();
-        (
-            body,
-            self.plugin
-                .wheels
-                .insert(wheel, &mut self.colliders, &mut self.bodies),
-        )
-    }
+/// A wheel (axle along z) with its lowest point at `x`, y = `y`.
+fn add_wheel(
+    world: &mut SoilWorld,
+    x: f32,
+    y: f32,
+    can_sleep: bool,
+) -> (RigidBodyHandle, WheelHandle) {
+    let body = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(x, y + R, 0.0))
+            .enabled_rotations(false, false, true)
+            .gyroscopic_forces_enabled(false)
+            .can_sleep(can_sleep),
+    );
+    let collider = world.colliders.insert_with_parent(
+        ColliderBuilder::ball(R).mass(M),
+        body,
+        &mut world.bodies,
+    );
+    let wheel = WheelBuilder::new(collider, R, B)
+        .axle(Vector::Z)
+        .build()
+        .unwrap();
+    let plugin = world.plugin.as_mut().unwrap();
+    (
+        body,
+        plugin
+            .wheels
+            .insert(wheel, &mut world.colliders, &mut world.bodies),
+    )
+}
 
-    fn step(&mut self, gravity: f32) {
-        self.plugin.step(
-            &mut self.pipeline,
-            Vector::new(0.0, -gravity, 0.0),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
+/// One step with gravity `g` [m/s^2] along -y.
+fn step(world: &mut SoilWorld, g: f32) {
+    world.gravity = Vector::new(0.0, -g, 0.0);
+    world.step();
 }
 
 fn model(preset: Preset) -> Model {
@@ -91,7 +63,7 @@ fn model(preset: Preset) -> Model {
 
 #[test]
 fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
-    let mut world = World::new();
+    let mut world = new_world();
     let heightfield = world.colliders.insert(
         ColliderBuilder::heightfield_with_flags(
             Array2::new(9, 9, vec![0.0; 81]),
@@ -118,17 +90,24 @@ fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
     ];
     let mut wheels = Vec::new();
     for (collider, preset, x) in cases {
-        world.plugin.soils.insert(collider, model(preset));
-        wheels.push(world.wheel(x, 0.0, false));
+        plugin(&mut world).soils.insert(collider, model(preset));
+        wheels.push(add_wheel(&mut world, x, 0.0, false));
     }
     // Gravity ramps to g over 8 s and holds for 1 s: a slowly applied load.
     let dt = world.params.dt;
     for k in 0..(9.0 / dt) as usize {
-        world.step(9.81 * (k as f32 * dt / 8.0).min(1.0));
+        step(&mut world, 9.81 * (k as f32 * dt / 8.0).min(1.0));
     }
     let geometry = Wheel::new(f64::from(R), f64::from(B)).unwrap();
     for ((collider, preset, _), (_, handle)) in cases.iter().zip(&wheels) {
-        let t = world.plugin.wheels.get(*handle).unwrap().telemetry();
+        let t = world
+            .plugin
+            .as_ref()
+            .unwrap()
+            .wheels
+            .get(*handle)
+            .unwrap()
+            .telemetry();
         assert_eq!(t.soil, Some(*collider), "{}", preset.name());
         let expected = model(*preset)
             .sinkage_for_load(&geometry, f64::from(M) * 9.81, 0.0)
@@ -144,7 +123,7 @@ fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
 
 #[test]
 fn a_wheel_on_two_soils_uses_the_one_it_sinks_deeper_into() {
-    let mut world = World::new();
+    let mut world = new_world();
     // Firm ground with a sand layer 2 cm above it at x > 0.
     let firm = world
         .colliders
@@ -152,14 +131,27 @@ fn a_wheel_on_two_soils_uses_the_one_it_sinks_deeper_into() {
     let sand = world
         .colliders
         .insert(ColliderBuilder::cuboid(5.0, 0.01, 10.0).translation(Vector::new(5.0, 0.01, 0.0)));
-    world.plugin.soils.insert(firm, model(Preset::HeavyClay));
-    world.plugin.soils.insert(sand, model(Preset::DrySand));
-    let (_, on_firm) = world.wheel(-3.0, 0.0, false);
-    let (_, on_sand) = world.wheel(3.0, 0.02, false);
+    plugin(&mut world)
+        .soils
+        .insert(firm, model(Preset::HeavyClay));
+    plugin(&mut world)
+        .soils
+        .insert(sand, model(Preset::DrySand));
+    let (_, on_firm) = add_wheel(&mut world, -3.0, 0.0, false);
+    let (_, on_sand) = add_wheel(&mut world, 3.0, 0.02, false);
     for _ in 0..120 {
-        world.step(9.81);
+        step(&mut world, 9.81);
     }
-    let t = |h| *world.plugin.wheels.get(h).unwrap().telemetry();
+    let t = |h| {
+        *world
+            .plugin
+            .as_ref()
+            .unwrap()
+            .wheels
+            .get(h)
+            .unwrap()
+            .telemetry()
+    };
     assert_eq!(t(on_firm).soil, Some(firm));
     assert_eq!(t(on_sand).soil, Some(sand));
     assert!(t(on_sand).sinkage > t(on_firm).sinkage);
@@ -167,15 +159,17 @@ fn a_wheel_on_two_soils_uses_the_one_it_sinks_deeper_into() {
 
 #[test]
 fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
-    let mut world = World::new();
+    let mut world = new_world();
     let ground = world
         .colliders
         .insert(ColliderBuilder::cuboid(50.0, 1.0, 50.0).translation(Vector::new(0.0, -1.0, 0.0)));
-    world.plugin.soils.insert(ground, model(Preset::LeteSand));
-    let (body, _) = world.wheel(0.0, 0.0, true);
+    plugin(&mut world)
+        .soils
+        .insert(ground, model(Preset::LeteSand));
+    let (body, _) = add_wheel(&mut world, 0.0, 0.0, true);
     let mut slept = false;
     for _ in 0..600 {
-        world.step(9.81);
+        step(&mut world, 9.81);
         slept |= world.bodies[body].is_sleeping();
     }
     assert!(slept, "the wheel never fell asleep");
@@ -185,7 +179,7 @@ fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
     // forward spin about +z rolls it towards -x.
     world.bodies[body].add_torque(Vector::new(0.0, 0.0, 200.0), true);
     for _ in 0..60 {
-        world.step(9.81);
+        step(&mut world, 9.81);
     }
     let b = &world.bodies[body];
     assert!(!b.is_sleeping());
