@@ -4,6 +4,7 @@
 pub mod plot;
 pub mod rig;
 pub mod rover;
+pub mod single_wheel;
 pub mod world;
 
 use std::fmt::Display;

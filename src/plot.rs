@@ -120,15 +120,23 @@ fn draw_panel(
         .draw()?;
     for (k, series) in panel.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
-        let finite = series
+        let finite: Vec<(f64, f64)> = series
             .points
             .iter()
             .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite());
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
         let drawn = if series.markers {
-            chart.draw_series(finite.map(|p| Circle::new(p, 4, color.filled())))?
+            chart.draw_series(finite.iter().map(|&p| Circle::new(p, 4, color.filled())))?
         } else {
-            chart.draw_series(LineSeries::new(finite, color.stroke_width(2)))?
+            // One path per segment: plotters joins a thick polyline with
+            // mitres, which spike far out of the panel where a curve turns
+            // back sharply (a slip that jumps from 0.8 to -0.5 in one step).
+            chart.draw_series(
+                finite
+                    .windows(2)
+                    .map(|w| PathElement::new(vec![w[0], w[1]], color.stroke_width(2))),
+            )?
         };
         drawn.label(&series.label).legend(move |(x, y)| {
             PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
