@@ -222,17 +222,16 @@ fn write_csv(path: &Path, run: &Run) -> Result<(), String> {
     out.flush().map_err(err)
 }
 
+/// How a figure panel reads a sample.
+type Get = fn(&terramech_workspace::single_wheel::Sample) -> f32;
+
 /// Every case of one figure.
 struct Figure {
     file: &'static str,
     title: &'static str,
     cases: Vec<Case>,
     /// (panel title, y label, value of a sample).
-    panels: Vec<(
-        &'static str,
-        &'static str,
-        fn(&terramech_workspace::single_wheel::Sample) -> f32,
-    )>,
+    panels: Vec<(&'static str, &'static str, Get)>,
 }
 
 fn figures(dir: &Path) -> Result<(), String> {
@@ -257,7 +256,6 @@ fn figures(dir: &Path) -> Result<(), String> {
         cases
     };
     let explicit = |eta| ApplicationMode::Explicit { damping_ratio: eta };
-    type Get = fn(&terramech_workspace::single_wheel::Sample) -> f32;
     let motion: Vec<(&str, &str, Get)> = vec![
         ("Forward speed", "v_x [m/s]", |s| s.vx),
         ("Vertical speed", "v_z [m/s]", |s| s.vz),
