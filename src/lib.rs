@@ -1,6 +1,7 @@
 //! Helpers shared by the workspace's examples and tests: command-line
 //! failure, PNG plots and the four-wheel rover. Not a public API.
 
+pub mod bevy_rover;
 pub mod plot;
 pub mod rig;
 pub mod rover;

@@ -138,3 +138,16 @@ fn bad_input_exits_2_with_one_line_naming_the_problem() {
         assert!(text.contains(unit), "--help documents units: {text}");
     }
 }
+
+#[test]
+fn the_demo_soil_files_load() {
+    for name in ["firm", "loose"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("assets/soils/{name}.soil.toml"));
+        let soil = terramech::Soil::load(&path).unwrap();
+        assert!(
+            soil.wong_reece.is_some() && soil.cone_index.is_some(),
+            "{name}"
+        );
+    }
+}

@@ -173,6 +173,31 @@ fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
         slept |= world.bodies[body].is_sleeping();
     }
     assert!(slept, "the wheel never fell asleep");
+    assert!(world.bodies[body].is_sleeping());
+    let (_, handle) = (
+        body,
+        world
+            .plugin
+            .as_ref()
+            .unwrap()
+            .wheels
+            .iter()
+            .next()
+            .unwrap()
+            .0,
+    );
+    let asleep = *world
+        .plugin
+        .as_ref()
+        .unwrap()
+        .wheels
+        .get(handle)
+        .unwrap()
+        .telemetry();
+    assert!(
+        asleep.in_contact,
+        "a sleeping wheel keeps its last telemetry"
+    );
     let y_asleep = world.bodies[body].translation().y;
     assert!(y_asleep.is_finite() && y_asleep < R && y_asleep > 0.0);
     // A drive torque above the compaction resistance's F_c r wakes it;

@@ -1,6 +1,8 @@
 //! The physics hooks that take wheel-soil pairs out of the rigid solver.
 
-use rapier3d::prelude::{ContactModificationContext, PairFilterContext, PhysicsHooks, SolverFlags};
+use rapier3d::prelude::{
+    ColliderHandle, ContactModificationContext, PairFilterContext, PhysicsHooks, SolverFlags,
+};
 
 use crate::soil::SoilSet;
 use crate::wheel::WheelSet;
@@ -30,17 +32,27 @@ impl<'a, H: PhysicsHooks + ?Sized> TerramechHooks<'a, H> {
             user,
         }
     }
+}
 
-    fn is_wheel_on_soil(&self, context: &PairFilterContext) -> bool {
-        let (a, b) = (context.collider1, context.collider2);
-        (self.wheels.is_wheel_collider(a) && self.soils.contains(b))
-            || (self.wheels.is_wheel_collider(b) && self.soils.contains(a))
-    }
+/// Whether the pair (`a`, `b`) is a wheel and a soil, in either order.
+pub(crate) fn is_wheel_soil_pair(
+    soils: &SoilSet,
+    wheels: &WheelSet,
+    a: ColliderHandle,
+    b: ColliderHandle,
+) -> bool {
+    (wheels.is_wheel_collider(a) && soils.contains(b))
+        || (wheels.is_wheel_collider(b) && soils.contains(a))
 }
 
 impl<H: PhysicsHooks + ?Sized> PhysicsHooks for TerramechHooks<'_, H> {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
-        if self.is_wheel_on_soil(context) {
+        if is_wheel_soil_pair(
+            self.soils,
+            self.wheels,
+            context.collider1,
+            context.collider2,
+        ) {
             Some(SolverFlags::empty())
         } else {
             self.user.filter_contact_pair(context)

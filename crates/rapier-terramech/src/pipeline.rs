@@ -149,6 +149,13 @@ impl Terramech {
         self.anchor
     }
 
+    /// Whether the collider pair (`a`, `b`) is a wheel on soil, whose rigid
+    /// response the plugin's hooks remove: for engines that wrap hooks
+    /// their own way.
+    pub fn is_wheel_soil_pair(&self, a: ColliderHandle, b: ColliderHandle) -> bool {
+        crate::hooks::is_wheel_soil_pair(&self.soils, &self.wheels, a, b)
+    }
+
     /// Hooks to pass to Rapier's `PhysicsPipeline::step` when stepping
     /// yourself with [`Terramech::pre_step`] and [`Terramech::post_step`].
     pub fn hooks<'a, H: PhysicsHooks + ?Sized>(&'a self, user: &'a H) -> TerramechHooks<'a, H> {
@@ -234,6 +241,16 @@ impl Terramech {
             ..
         } = self;
         for wheel in wheels.iter_mut() {
+            // A sleeping wheel is not integrated: its rows, forces and
+            // telemetry stay as they were when it fell asleep.
+            let sleeping = colliders
+                .get(wheel.collider)
+                .and_then(|c| c.parent())
+                .and_then(|h| bodies.get(h))
+                .is_some_and(|b| b.is_sleeping());
+            if sleeping {
+                continue;
+            }
             let state = WheelState::read(wheel, bodies, colliders, narrow_phase, soils);
             let Some(state) = state else {
                 disable_joints(wheel, impulse_joints);
@@ -384,7 +401,7 @@ impl WheelState {
         let collider = colliders.get(wheel.collider)?;
         let body_handle = collider.parent()?;
         let body = bodies.get(body_handle)?;
-        if !body.is_dynamic() || body.is_sleeping() || !body.is_enabled() {
+        if !body.is_dynamic() || !body.is_enabled() {
             return None;
         }
         let centre_ws = collider_pose_ws(collider, bodies).translation;

@@ -1,0 +1,65 @@
+//! Gizmos for the soil contact: patch, sinkage and forces.
+
+use bevy::prelude::*;
+
+use crate::plugin::SoilWheelTelemetry;
+
+/// Draws, for every wheel on soil: the contact patch (a circle in the
+/// terrain plane at the contact point), the sinkage (a yellow bar from the
+/// contact point up to the soil surface) and the applied normal, traction
+/// and lateral forces as arrows scaled by `metres_per_newton`.
+pub struct TerramechDebugPlugin {
+    /// Arrow length per newton \[m/N\]; default 0.5 m per kN.
+    pub metres_per_newton: f32,
+}
+
+impl Default for TerramechDebugPlugin {
+    fn default() -> Self {
+        Self {
+            metres_per_newton: 5e-4,
+        }
+    }
+}
+
+#[derive(Resource)]
+struct DebugScale(f32);
+
+impl Plugin for TerramechDebugPlugin {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(DebugScale(self.metres_per_newton))
+            .add_systems(Update, draw_contacts);
+    }
+}
+
+fn draw_contacts(mut gizmos: Gizmos, scale: Res<DebugScale>, wheels: Query<&SoilWheelTelemetry>) {
+    for t in &wheels {
+        let t = &t.0;
+        if !t.in_contact {
+            continue;
+        }
+        let point = t.contact_point_ws;
+        let normal = t.normal_ws;
+        let forward = t.forward_ws;
+        let lateral = normal.cross(forward);
+        let surface = point + normal * t.sinkage;
+        let orientation = Quat::from_rotation_arc(Vec3::Z, normal);
+        gizmos.circle(
+            Isometry3d::new(surface, orientation),
+            0.1 + t.sinkage,
+            Color::srgb(0.9, 0.6, 0.2),
+        );
+        gizmos.line(point, surface, Color::srgb(1.0, 0.9, 0.1));
+        let c = &t.components;
+        let arrows = [
+            (normal * c[0].applied, Color::srgb(0.2, 0.6, 1.0)),
+            (forward * c[1].applied, Color::srgb(0.2, 0.9, 0.3)),
+            (lateral * c[4].applied, Color::srgb(0.9, 0.2, 0.8)),
+        ];
+        for (force, color) in arrows {
+            let end = surface + force * scale.0;
+            if end.is_finite() && force.length_squared() > 0.0 {
+                gizmos.arrow(surface, end, color);
+            }
+        }
+    }
+}

@@ -1,0 +1,151 @@
+//! The plugin in a Bevy app with MinimalPlugins and a manual time step, no
+//! window: a wheel sinks into soil, rests rigidly on a rock that is not
+//! soil, and the user's own hooks still run.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use bevy::ecs::system::SystemParam;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_rapier3d::prelude::*;
+use bevy_terramech::{
+    ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechHooks, TerramechPlugin,
+};
+use terramech::{Model, Preset, Wheel};
+
+#[derive(Resource, Default)]
+struct Calls(AtomicUsize);
+
+/// The user's own hooks: count the pairs they are asked about.
+#[derive(SystemParam)]
+struct CountingHooks<'w> {
+    calls: Res<'w, Calls>,
+}
+
+impl BevyPhysicsHooks for CountingHooks<'_> {
+    fn filter_contact_pair(&self, _: PairFilterContextView) -> Option<SolverFlags> {
+        self.calls.0.fetch_add(1, Ordering::Relaxed);
+        Some(SolverFlags::COMPUTE_IMPULSES)
+    }
+}
+
+const DT: f32 = 1.0 / 60.0;
+const R: f32 = 0.3;
+const M: f32 = 100.0;
+
+fn app() -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        RapierPhysicsPlugin::<TerramechHooks<CountingHooks>>::default().in_fixed_schedule(),
+        TerramechPlugin::default(),
+    ))
+    .init_resource::<Calls>()
+    .insert_resource(TimestepMode::Fixed {
+        dt: DT,
+        substeps: 1,
+    })
+    .insert_resource(Time::<Fixed>::from_seconds(f64::from(DT)))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+        f64::from(DT),
+    )));
+    app
+}
+
+fn wheel(commands: &mut World, x: f32) -> Entity {
+    commands
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::ball(R),
+            ColliderMassProperties::Mass(M),
+            LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
+            Transform::from_xyz(x, R + 0.001, 0.0),
+            SoilWheel::new(R, 0.2).with_axle(Vec3::Z),
+        ))
+        .id()
+}
+
+#[test]
+fn wheel_sinks_into_soil_and_rests_rigidly_on_a_rock() {
+    let mut app = app();
+    let world = app.world_mut();
+    world.spawn((
+        Collider::cuboid(5.0, 0.5, 5.0),
+        Transform::from_xyz(0.0, -0.5, 0.0),
+        SoilCollider::new(Preset::LeteSand.soil(), ModelKind::WongReece),
+    ));
+    world.spawn((
+        Collider::cuboid(1.0, 0.25, 1.0),
+        Transform::from_xyz(10.0, 0.25, 0.0),
+        ActiveHooks::FILTER_CONTACT_PAIRS,
+    ));
+    let on_soil = wheel(world, 0.0);
+    let on_rock = wheel(world, 10.0);
+    world
+        .entity_mut(on_rock)
+        .insert(Transform::from_xyz(10.0, 0.5 + R + 0.001, 0.0));
+    for _ in 0..240 {
+        app.update();
+    }
+    let world = app.world_mut();
+    let t = world
+        .get::<SoilWheelTelemetry>(on_soil)
+        .expect("the wheel was registered")
+        .0;
+    assert!(t.in_contact, "{t:?}");
+    // At rest the slip is 0; the wheel sank to at least the static sinkage.
+    let geometry = Wheel::new(f64::from(R), 0.2).unwrap();
+    let model = Model::WongReece(Preset::LeteSand.soil().wong_reece.unwrap());
+    let static_z = model
+        .sinkage_for_load(&geometry, f64::from(M) * 9.81, 0.0)
+        .unwrap() as f32;
+    assert!(
+        t.sinkage >= 0.99 * static_z && t.sinkage < 2.5 * static_z,
+        "sinkage {} vs static {static_z}",
+        t.sinkage
+    );
+    let normal = t.components[0].applied;
+    assert!(
+        (normal - M * 9.81).abs() < 0.02 * M * 9.81,
+        "normal {normal}"
+    );
+    let rock = world.get::<Transform>(on_rock).unwrap().translation;
+    assert!((rock.y - (0.5 + R)).abs() < 0.01, "on the rock at {rock}");
+    assert!(
+        !world
+            .get::<SoilWheelTelemetry>(on_rock)
+            .unwrap()
+            .0
+            .in_contact
+    );
+    assert!(
+        world.resource::<Calls>().0.load(Ordering::Relaxed) > 0,
+        "the user's hooks never ran"
+    );
+}
+
+#[test]
+fn removing_the_wheel_component_and_despawning_do_not_panic() {
+    let mut app = app();
+    let world = app.world_mut();
+    world.spawn((
+        Collider::cuboid(5.0, 0.5, 5.0),
+        Transform::from_xyz(0.0, -0.5, 0.0),
+        SoilCollider::new(Preset::LeteSand.soil(), ModelKind::WongReece),
+    ));
+    let a = wheel(world, 0.0);
+    let b = wheel(world, 2.0);
+    for _ in 0..30 {
+        app.update();
+    }
+    app.world_mut().entity_mut(a).remove::<SoilWheel>();
+    app.world_mut().despawn(b);
+    for _ in 0..30 {
+        app.update();
+    }
+    let y = app.world().get::<Transform>(a).unwrap().translation.y;
+    assert!(y.is_finite());
+}

@@ -1,0 +1,442 @@
+//! A four-wheel rover on soft soil: drive it over a heightfield with firm
+//! ground, loose sand and a 15 degree ramp.
+//!
+//! ```text
+//! cargo run --release --example rover                      # interactive
+//! cargo run --release --example rover -- --headless --seconds 40
+//! cargo run --release --example rover -- --screenshot shot.png --frames 120
+//! ```
+//!
+//! Keys: W/S or Up/Down throttle, A/D or Left/Right steer (skid steering),
+//! M cycles the soil model, E toggles implicit/explicit, R resets. Drag
+//! with the left mouse button to orbit the camera, scroll to zoom.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use bevy_rapier3d::prelude::{RigidBody, Velocity};
+use bevy_terramech::{
+    ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechDebugPlugin,
+};
+use clap::Parser;
+use rapier_terramech::ApplicationMode;
+use terramech::Decomposition;
+use terramech_workspace::bevy_rover::*;
+use terramech_workspace::{fail, parse_args};
+
+const PROGRAM: &str = "rover";
+const DT: f32 = 1.0 / 60.0;
+
+/// A four-wheel rover on soft soil (rapier-terramech in bevy_rapier3d).
+///
+/// Headless, it drives a scripted course (accelerate on firm ground, cross
+/// onto loose sand, climb the ramp, turn) at a fixed 60 Hz step without a
+/// window and prints one JSON line: distance_m, max_sinkage_m, mean_slip,
+/// finite, upright, steps. It exits 1 when the run went non-finite or the
+/// rover rolled over, 2 on bad flags.
+#[derive(Debug, Parser)]
+#[command(name = PROGRAM)]
+struct Args {
+    /// Run without a window: the scripted course.
+    #[arg(long)]
+    headless: bool,
+    /// Simulated time of the headless course [s], in (0, 36000].
+    #[arg(long, default_value_t = 40.0, allow_negative_numbers = true)]
+    seconds: f32,
+    /// Render this many frames, save a screenshot to FILE.png and exit.
+    #[arg(long, value_name = "FILE.png")]
+    screenshot: Option<PathBuf>,
+    /// Frames before the screenshot, >= 1.
+    #[arg(long, default_value_t = 120)]
+    frames: u32,
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args::<Args>(PROGRAM) {
+        Ok(args) => args,
+        Err(code) => return code,
+    };
+    if !(args.seconds > 0.0 && args.seconds <= 36000.0) {
+        return fail(
+            PROGRAM,
+            format!(
+                "--seconds = {} is out of range: expected a value in (0, 36000]",
+                args.seconds
+            ),
+        );
+    }
+    if args.frames == 0 {
+        return fail(
+            PROGRAM,
+            "--frames = 0 is out of range: expected a value >= 1",
+        );
+    }
+    let heightmap = match Heightmap::load(&assets_dir().join("terrain/heightmap.png")) {
+        Ok(h) => h,
+        Err(e) => return fail(PROGRAM, e),
+    };
+    if args.headless {
+        headless(heightmap, args.seconds)
+    } else {
+        interactive(heightmap, args.screenshot, args.frames)
+    }
+}
+
+/// The scripted course: (until t [s], throttle, steer).
+const COURSE: [(f32, f32, f32); 6] = [
+    (10.0, 1.0, 0.0),  // accelerate on firm ground
+    (13.0, 0.8, -0.6), // turn right, onto the loose sand (z > 0)
+    (16.0, 0.8, 0.6),  // and back to heading +x
+    (30.0, 1.0, 0.0),  // across the sand and up the ramp
+    (34.0, 0.6, 0.8),  // turn left on the ramp
+    (f32::INFINITY, 0.8, 0.0),
+];
+
+fn script(t: f32) -> Drive {
+    let (_, throttle, steer) = COURSE
+        .iter()
+        .copied()
+        .find(|(until, _, _)| t < *until)
+        .unwrap_or_default();
+    Drive { throttle, steer }
+}
+
+fn headless(heightmap: Heightmap, seconds: f32) -> ExitCode {
+    let Some(mut app) = headless_app(RoverSetup::default(), heightmap, DT) else {
+        eprintln!("{PROGRAM}: the soil assets did not load");
+        return ExitCode::from(1);
+    };
+    let steps = (seconds / DT).round() as u64;
+    for k in 0..steps {
+        *app.world_mut().resource_mut::<Drive>() = script(k as f32 * DT);
+        app.update();
+    }
+    let m = *app.world().resource::<Metrics>();
+    println!(
+        "{{\"distance_m\":{},\"max_sinkage_m\":{},\"mean_slip\":{},\"finite\":{},\"upright\":{},\"steps\":{}}}",
+        json(m.distance),
+        json(m.max_sinkage),
+        json(m.mean_slip() as f32),
+        m.finite,
+        m.upright,
+        m.steps
+    );
+    if m.finite && m.upright {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn json(v: f32) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        "null".to_owned()
+    }
+}
+
+#[derive(Resource)]
+struct ScreenshotPlan {
+    path: PathBuf,
+    frames: u32,
+    taken: bool,
+}
+
+#[derive(Component)]
+struct Hud;
+
+#[derive(Resource)]
+struct Orbit {
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+}
+
+fn interactive(heightmap: Heightmap, screenshot: Option<PathBuf>, frames: u32) -> ExitCode {
+    let mut app = App::new();
+    app.add_plugins(DefaultPlugins.set(asset_plugin()).set(WindowPlugin {
+        primary_window: Some(Window {
+            title: "rapier-terramech rover".to_owned(),
+            resolution: (1280, 720).into(),
+            ..Window::default()
+        }),
+        ..WindowPlugin::default()
+    }))
+    .add_plugins(TerramechDebugPlugin::default())
+    .insert_resource(RoverSetup::default())
+    .insert_resource(heightmap)
+    .insert_resource(Orbit {
+        yaw: -2.4,
+        pitch: 0.35,
+        distance: 12.0,
+    })
+    .insert_resource(ClearColor(Color::srgb(0.55, 0.7, 0.85)))
+    .add_systems(Startup, spawn_scene)
+    .add_systems(
+        Update,
+        (
+            keyboard,
+            camera_follow,
+            hud,
+            switch_keys,
+            attach_rover_meshes,
+        ),
+    );
+    add_rover_physics(&mut app, DT);
+    if let Some(path) = screenshot {
+        app.insert_resource(ScreenshotPlan {
+            path,
+            frames,
+            taken: false,
+        })
+        .add_systems(Update, take_screenshot);
+    }
+    match app.run() {
+        AppExit::Success => ExitCode::SUCCESS,
+        AppExit::Error(_) => ExitCode::from(1),
+    }
+}
+
+/// Lights, camera, HUD, and the terrain with meshes coloured by soil.
+fn spawn_scene(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    heightmap: Res<Heightmap>,
+    asset_server: Res<AssetServer>,
+    setup: Res<RoverSetup>,
+) {
+    commands.spawn((
+        DirectionalLight {
+            illuminance: 12_000.0,
+            shadow_maps_enabled: true,
+            ..DirectionalLight::default()
+        },
+        Transform::from_xyz(30.0, 60.0, 20.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.spawn((
+        Camera3d::default(),
+        Transform::from_xyz(-70.0, 6.0, -20.0).looking_at(Vec3::new(-60.0, 0.0, -10.0), Vec3::Y),
+    ));
+    commands.spawn((
+        Text::new("rover"),
+        TextFont {
+            font_size: FontSize::Px(16.0),
+            ..TextFont::default()
+        },
+        TextColor(Color::WHITE),
+        BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.55)),
+        Node {
+            position_type: PositionType::Absolute,
+            top: Val::Px(8.0),
+            left: Val::Px(8.0),
+            padding: UiRect::all(Val::Px(8.0)),
+            ..Node::default()
+        },
+        Hud,
+    ));
+    for (entity, region, mesh) in
+        spawn_terrain(&mut commands, &heightmap, &asset_server, setup.model)
+    {
+        let color = match region {
+            SoilRegion::Firm => Color::srgb(0.45, 0.42, 0.38),
+            SoilRegion::Loose => Color::srgb(0.86, 0.74, 0.47),
+        };
+        commands.entity(entity).insert((
+            Mesh3d(meshes.add(mesh)),
+            MeshMaterial3d(materials.add(StandardMaterial {
+                base_color: color,
+                perceptual_roughness: 0.95,
+                ..StandardMaterial::default()
+            })),
+        ));
+    }
+    spawn_rover(&mut commands, &heightmap, &setup);
+}
+
+/// Gives the rover's chassis and wheels meshes when they are spawned.
+fn attach_rover_meshes(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    chassis: Query<Entity, Added<RoverChassis>>,
+    wheels: Query<(Entity, &SoilWheel), Added<SoilWheel>>,
+) {
+    let spec = terramech_workspace::rover::RoverSpec::default();
+    for entity in &chassis {
+        let h = spec.chassis_half_extents;
+        commands.entity(entity).insert((
+            Mesh3d(meshes.add(Cuboid::new(2.0 * h.x, 2.0 * h.z, 2.0 * h.y))),
+            MeshMaterial3d(materials.add(StandardMaterial {
+                base_color: Color::srgb(0.85, 0.3, 0.15),
+                ..StandardMaterial::default()
+            })),
+        ));
+    }
+    for (entity, wheel) in &wheels {
+        commands.entity(entity).insert((
+            Mesh3d(meshes.add(Cylinder::new(wheel.radius, wheel.width))),
+            MeshMaterial3d(materials.add(StandardMaterial {
+                base_color: Color::srgb(0.12, 0.12, 0.14),
+                ..StandardMaterial::default()
+            })),
+        ));
+    }
+}
+
+fn keyboard(
+    keys: Res<ButtonInput<KeyCode>>,
+    mut drive: ResMut<Drive>,
+    plan: Option<Res<ScreenshotPlan>>,
+) {
+    if plan.is_some() {
+        // A screenshot run drives straight ahead so the rover is in motion.
+        *drive = Drive {
+            throttle: 0.6,
+            steer: 0.0,
+        };
+        return;
+    }
+    let pressed = |a: KeyCode, b: KeyCode| keys.pressed(a) || keys.pressed(b);
+    let axis = |plus: bool, minus: bool| f32::from(u8::from(plus)) - f32::from(u8::from(minus));
+    drive.throttle = axis(
+        pressed(KeyCode::KeyW, KeyCode::ArrowUp),
+        pressed(KeyCode::KeyS, KeyCode::ArrowDown),
+    );
+    drive.steer = axis(
+        pressed(KeyCode::KeyA, KeyCode::ArrowLeft),
+        pressed(KeyCode::KeyD, KeyCode::ArrowRight),
+    );
+}
+
+#[allow(clippy::too_many_arguments)]
+fn switch_keys(
+    keys: Res<ButtonInput<KeyCode>>,
+    mut commands: Commands,
+    mut setup: ResMut<RoverSetup>,
+    heightmap: Res<Heightmap>,
+    mut soils: Query<&mut SoilCollider>,
+    mut wheels: Query<&mut SoilWheel>,
+    rover: Query<Entity, RoverBodies>,
+    mut lowering: ResMut<Lowering>,
+) {
+    if keys.just_pressed(KeyCode::KeyM) {
+        setup.model = match setup.model {
+            ModelKind::WongReece => ModelKind::ConeIndex(Decomposition::ForceEquivalent),
+            ModelKind::ConeIndex(Decomposition::ForceEquivalent) => {
+                ModelKind::ConeIndex(Decomposition::TorqueEquivalent)
+            }
+            ModelKind::ConeIndex(Decomposition::TorqueEquivalent) => ModelKind::WongReece,
+        };
+        for mut soil in &mut soils {
+            soil.model = setup.model;
+        }
+    }
+    if keys.just_pressed(KeyCode::KeyE) {
+        setup.mode = match setup.mode {
+            ApplicationMode::Implicit => ApplicationMode::Explicit { damping_ratio: 0.1 },
+            ApplicationMode::Explicit { .. } => ApplicationMode::Implicit,
+        };
+        for mut wheel in &mut wheels {
+            wheel.mode = setup.mode;
+        }
+    }
+    if keys.just_pressed(KeyCode::KeyR) {
+        for entity in &rover {
+            commands.entity(entity).despawn();
+        }
+        spawn_rover(&mut commands, &heightmap, &setup);
+        *lowering = Lowering::default();
+    }
+}
+
+/// The rover's bodies: the chassis and the wheel bodies (whose children
+/// carry the wheel colliders).
+type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
+
+fn camera_follow(
+    mut orbit: ResMut<Orbit>,
+    buttons: Res<ButtonInput<MouseButton>>,
+    motion: Res<AccumulatedMouseMotion>,
+    scroll: Res<AccumulatedMouseScroll>,
+    chassis: Query<&Transform, (With<RoverChassis>, Without<Camera3d>)>,
+    mut camera: Query<&mut Transform, With<Camera3d>>,
+) {
+    if buttons.pressed(MouseButton::Left) {
+        orbit.yaw -= motion.delta.x * 0.005;
+        orbit.pitch = (orbit.pitch + motion.delta.y * 0.005).clamp(0.05, 1.4);
+    }
+    orbit.distance = (orbit.distance * (1.0 - scroll.delta.y * 0.1)).clamp(3.0, 60.0);
+    let (Ok(target), Ok(mut cam)) = (chassis.single(), camera.single_mut()) else {
+        return;
+    };
+    let offset = Vec3::new(
+        orbit.yaw.cos() * orbit.pitch.cos(),
+        orbit.pitch.sin(),
+        orbit.yaw.sin() * orbit.pitch.cos(),
+    ) * orbit.distance;
+    *cam = Transform::from_translation(target.translation + offset)
+        .looking_at(target.translation, Vec3::Y);
+}
+
+fn hud(
+    setup: Res<RoverSetup>,
+    chassis: Query<&Velocity, With<RoverChassis>>,
+    wheels: Query<(&RoverWheel, &SoilWheelTelemetry)>,
+    mut text: Query<&mut Text, With<Hud>>,
+) {
+    let Ok(mut text) = text.single_mut() else {
+        return;
+    };
+    let speed = chassis.single().map_or(0.0, |v| v.linear.length());
+    let model = match setup.model {
+        ModelKind::WongReece => "Wong-Reece",
+        ModelKind::ConeIndex(Decomposition::ForceEquivalent) => "cone index (force-eq.)",
+        ModelKind::ConeIndex(Decomposition::TorqueEquivalent) => "cone index (torque-eq.)",
+    };
+    let mode = match setup.mode {
+        ApplicationMode::Implicit => "implicit",
+        ApplicationMode::Explicit { .. } => "explicit",
+    };
+    let mut s = format!("speed {speed:5.2} m/s   model {model} [M]   {mode} [E]   reset [R]\n");
+    s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil\n");
+    let mut rows: Vec<_> = wheels.iter().collect();
+    rows.sort_by_key(|(w, _)| w.0);
+    for (w, t) in rows {
+        let t = &t.0;
+        let name = ["FL", "FR", "RL", "RR"][w.0.min(3)];
+        let c = &t.components;
+        s.push_str(&format!(
+            "{name}    {:5.2}  {:5.1} mm  {:7.0}  {:7.0}  {:7.0}   {}\n",
+            t.slip,
+            t.sinkage * 1000.0,
+            c[0].applied,
+            c[1].applied,
+            c[2].applied,
+            if t.in_contact { "on soil" } else { "-" }
+        ));
+    }
+    s.push_str("W/S throttle  A/D steer  drag to orbit, scroll to zoom");
+    text.0 = s;
+}
+
+fn take_screenshot(
+    mut commands: Commands,
+    mut plan: ResMut<ScreenshotPlan>,
+    mut frames: Local<u32>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    *frames += 1;
+    if !plan.taken && *frames >= plan.frames {
+        commands
+            .spawn(Screenshot::primary_window())
+            .observe(save_to_disk(plan.path.clone()));
+        plan.taken = true;
+    } else if plan.taken && plan.path.exists() && *frames >= plan.frames + 10 {
+        exit.write(AppExit::Success);
+    }
+}

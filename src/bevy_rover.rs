@@ -1,0 +1,520 @@
+//! The rover demo's world in Bevy: a heightfield terrain from a heightmap
+//! image with a firm and a loose soil region and a 15 degree ramp, and the
+//! four-wheel rover of [`crate::rover::RoverSpec`] driven by wheel torques.
+//! Shared by the `rover` example and its headless tests. Bevy is y up; the
+//! rover starts heading +x.
+
+use std::path::Path;
+
+use bevy::prelude::*;
+use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::rapier::prelude::{HeightFieldFlags, SharedShape};
+use bevy_terramech::{ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechState};
+use rapier_terramech::{ApplicationMode, Regularization};
+
+use crate::rover::RoverSpec;
+
+/// Terrain extent along x \[m\] (the heightmap's width).
+pub const TERRAIN_X: f32 = 160.0;
+/// Terrain extent along z \[m\] (the heightmap's height).
+pub const TERRAIN_Z: f32 = 80.0;
+/// Height of a white heightmap pixel \[m\].
+pub const TERRAIN_HEIGHT: f32 = 10.0;
+/// The ramp climbs from x = 20 m to x = 50 m at 15 degrees.
+pub const RAMP_START_X: f32 = 20.0;
+/// The wheel motors: the paper's eq. (19) law with full torque up to
+/// 8 rad/s (2.2 m/s rolling) falling to zero at 12 rad/s (3.4 m/s), so the
+/// rover keeps a rover's pace.
+pub fn motor() -> terramech::steady::Actuation {
+    terramech::steady::Actuation::new(250.0, 8.0, 12.0).expect("the motor law is valid")
+}
+
+/// The two soil regions: firm for z < 0, loose for z >= 0.
+#[derive(Component, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SoilRegion {
+    /// Firm ground, `assets/soils/firm.soil.toml`.
+    Firm,
+    /// Loose sand, `assets/soils/loose.soil.toml`.
+    Loose,
+}
+
+impl SoilRegion {
+    /// The soil file under `assets/`.
+    pub fn asset_path(self) -> &'static str {
+        match self {
+            SoilRegion::Firm => "soils/firm.soil.toml",
+            SoilRegion::Loose => "soils/loose.soil.toml",
+        }
+    }
+}
+
+/// The heightmap's heights \[m\], row-major by z then x.
+#[derive(Resource, Debug, Clone)]
+pub struct Heightmap {
+    /// Samples along x.
+    pub nx: usize,
+    /// Samples along z.
+    pub nz: usize,
+    /// heights\[j * nx + i\] at x = -TERRAIN_X/2 + i dx, z = -TERRAIN_Z/2 + j dz.
+    pub heights: Vec<f32>,
+}
+
+impl Heightmap {
+    /// Decodes a 16-bit (or 8-bit) greyscale PNG: black is 0 m, white
+    /// [`TERRAIN_HEIGHT`].
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+        let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+        let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+        decoder.set_transformations(png::Transformations::EXPAND);
+        let mut reader = decoder.read_info().map_err(|e| err(&e))?;
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).map_err(|e| err(&e))?;
+        let (nx, nz) = (info.width as usize, info.height as usize);
+        let channels = info.color_type.samples();
+        let heights = match info.bit_depth {
+            png::BitDepth::Sixteen => (0..nx * nz)
+                .map(|k| {
+                    let o = k * channels * 2;
+                    f32::from(u16::from_be_bytes([buf[o], buf[o + 1]])) / 65535.0
+                })
+                .collect::<Vec<_>>(),
+            png::BitDepth::Eight => (0..nx * nz)
+                .map(|k| f32::from(buf[k * channels]) / 255.0)
+                .collect(),
+            depth => return Err(err(&format!("unsupported bit depth {depth:?}"))),
+        };
+        if nx < 2 || nz < 3 {
+            return Err(err(&"the heightmap needs at least 2 x 3 samples"));
+        }
+        Ok(Self {
+            nx,
+            nz,
+            heights: heights.into_iter().map(|h| h * TERRAIN_HEIGHT).collect(),
+        })
+    }
+
+    /// The heights of rows `rows` (z indices), as a heightfield collider
+    /// and a render mesh, both centred on the rows' middle.
+    fn region(&self, rows: std::ops::Range<usize>) -> (Collider, Mesh, Vec3) {
+        let nrows = rows.len();
+        let (dx, dz) = (
+            TERRAIN_X / (self.nx - 1) as f32,
+            TERRAIN_Z / (self.nz - 1) as f32,
+        );
+        // Heightfield data is column-major: row (z) index + column (x) index * nrows.
+        let mut data = vec![0.0; nrows * self.nx];
+        for (r, j) in rows.clone().enumerate() {
+            for i in 0..self.nx {
+                data[r + i * nrows] = self.heights[j * self.nx + i];
+            }
+        }
+        let extent_z = dz * (nrows - 1) as f32;
+        let scale = Vec3::new(TERRAIN_X, 1.0, extent_z);
+        let shape = SharedShape::heightfield_with_flags(
+            bevy_rapier3d::rapier::parry::utils::Array2::new(nrows, self.nx, data),
+            scale,
+            HeightFieldFlags::FIX_INTERNAL_EDGES,
+        );
+        let centre_z = -TERRAIN_Z / 2.0 + dz * (rows.start as f32 + (nrows - 1) as f32 / 2.0);
+        let mut positions = Vec::with_capacity(nrows * self.nx);
+        for j in rows.clone() {
+            for i in 0..self.nx {
+                let x = -TERRAIN_X / 2.0 + i as f32 * dx;
+                let z = -TERRAIN_Z / 2.0 + j as f32 * dz - centre_z;
+                positions.push([x, self.heights[j * self.nx + i], z]);
+            }
+        }
+        let mut indices = Vec::new();
+        for r in 0..nrows as u32 - 1 {
+            for i in 0..self.nx as u32 - 1 {
+                let a = r * self.nx as u32 + i;
+                let b = a + self.nx as u32;
+                indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+            }
+        }
+        let mesh = Mesh::new(
+            bevy::mesh::PrimitiveTopology::TriangleList,
+            bevy::asset::RenderAssetUsages::default(),
+        )
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+        .with_inserted_indices(bevy::mesh::Indices::U32(indices))
+        .with_computed_smooth_normals();
+        (Collider::from(shape), mesh, Vec3::new(0.0, 0.0, centre_z))
+    }
+
+    /// The terrain height \[m\] at (x, z), nearest sample.
+    pub fn height_at(&self, x: f32, z: f32) -> f32 {
+        let i = (((x + TERRAIN_X / 2.0) / TERRAIN_X) * (self.nx - 1) as f32).round();
+        let j = (((z + TERRAIN_Z / 2.0) / TERRAIN_Z) * (self.nz - 1) as f32).round();
+        let (i, j) = (
+            (i.max(0.0) as usize).min(self.nx - 1),
+            (j.max(0.0) as usize).min(self.nz - 1),
+        );
+        self.heights[j * self.nx + i]
+    }
+}
+
+/// Marks the rover's chassis.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct RoverChassis;
+
+/// Marks a rover wheel: 0 front-left, 1 front-right, 2 rear-left, 3 rear-right.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct RoverWheel(pub usize);
+
+/// The driver's command.
+#[derive(Resource, Debug, Clone, Copy, Default, PartialEq)]
+pub struct Drive {
+    /// Throttle in [-1, 1]: fraction of the [`motor`] torque, negative backwards.
+    pub throttle: f32,
+    /// Skid steering in [-1, 1]: positive turns left (towards -z).
+    pub steer: f32,
+}
+
+/// What the scripted course or a user session measured.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// Path length of the chassis \[m\].
+    pub distance: f32,
+    /// Deepest wheel sinkage seen \[m\].
+    pub max_sinkage: f32,
+    /// Sum and count of |slip| over wheels in contact and steps.
+    pub slip_sum: f64,
+    /// Number of slip samples.
+    pub slip_count: u64,
+    /// Whether every state stayed finite.
+    pub finite: bool,
+    /// Whether the chassis stayed upright (its up axis above the horizon).
+    pub upright: bool,
+    /// Physics steps measured.
+    pub steps: u64,
+    last: Option<Vec3>,
+}
+
+impl Default for Metrics {
+    fn default() -> Self {
+        Self {
+            distance: 0.0,
+            max_sinkage: 0.0,
+            slip_sum: 0.0,
+            slip_count: 0,
+            finite: true,
+            upright: true,
+            steps: 0,
+            last: None,
+        }
+    }
+}
+
+impl Metrics {
+    /// Mean |slip| over wheels in contact.
+    pub fn mean_slip(&self) -> f64 {
+        if self.slip_count == 0 {
+            0.0
+        } else {
+            self.slip_sum / self.slip_count as f64
+        }
+    }
+}
+
+/// Where the rover starts and with which soil model and mode.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct RoverSetup {
+    /// Start position of the chassis footprint (x, z) \[m\].
+    pub start: Vec2,
+    /// Heading about +y \[rad\] (0 is +x).
+    pub heading: f32,
+    /// The soils' model.
+    pub model: ModelKind,
+    /// The wheels' application mode.
+    pub mode: ApplicationMode,
+}
+
+impl Default for RoverSetup {
+    fn default() -> Self {
+        Self {
+            start: Vec2::new(-60.0, -10.0),
+            heading: 0.0,
+            model: ModelKind::WongReece,
+            mode: ApplicationMode::Implicit,
+        }
+    }
+}
+
+/// Spawns the terrain: one heightfield collider per soil region (rows of
+/// z < 0 firm, z >= 0 loose). Returns the entities and their render meshes.
+pub fn spawn_terrain(
+    commands: &mut Commands,
+    heightmap: &Heightmap,
+    asset_server: &AssetServer,
+    model: ModelKind,
+) -> Vec<(Entity, SoilRegion, Mesh)> {
+    let mid = heightmap.nz / 2;
+    let regions = [
+        (SoilRegion::Firm, 0..mid + 1),
+        (SoilRegion::Loose, mid..heightmap.nz),
+    ];
+    regions
+        .into_iter()
+        .map(|(region, rows)| {
+            let (collider, mesh, centre) = heightmap.region(rows);
+            let entity = commands
+                .spawn((
+                    collider,
+                    Friction::coefficient(0.8),
+                    Transform::from_translation(centre),
+                    SoilCollider::from_asset(asset_server.load(region.asset_path()), model),
+                    region,
+                ))
+                .id();
+            (entity, region, mesh)
+        })
+        .collect()
+}
+
+/// Spawns the rover at `setup`'s start on `heightmap`; returns the chassis
+/// and the wheels (entities carrying bodies and colliders).
+pub fn spawn_rover(
+    commands: &mut Commands,
+    heightmap: &Heightmap,
+    setup: &RoverSetup,
+) -> (Entity, [Entity; 4]) {
+    let spec = RoverSpec::default();
+    let ground = heightmap.height_at(setup.start.x, setup.start.y);
+    let rotation = Quat::from_rotation_y(setup.heading);
+    let base = Vec3::new(setup.start.x, ground + 0.01, setup.start.y);
+    let axle_height = spec.wheel_radius;
+    let chassis_offset = Vec3::new(0.0, axle_height + 0.1, 0.0);
+    let h = spec.chassis_half_extents;
+    let chassis = commands
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::cuboid(h.x, h.z, h.y),
+            ColliderMassProperties::Mass(spec.chassis_mass),
+            Transform::from_translation(base + rotation * chassis_offset).with_rotation(rotation),
+            ExternalForce::default(),
+            Velocity::default(),
+            RoverChassis,
+        ))
+        .id();
+    let (hx, hz) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+    let corners = [
+        Vec3::new(hx, axle_height, -hz),
+        Vec3::new(hx, axle_height, hz),
+        Vec3::new(-hx, axle_height, -hz),
+        Vec3::new(-hx, axle_height, hz),
+    ];
+    let wheels = corners.map(|corner| {
+        let index = corners.iter().position(|c| *c == corner).unwrap_or(0);
+        let mut joint = RevoluteJointBuilder::new(Vec3::Z)
+            .local_anchor1(corner - chassis_offset)
+            .local_anchor2(Vec3::ZERO)
+            .build();
+        joint.set_contacts_enabled(false);
+        commands
+            .spawn((
+                RigidBody::Dynamic,
+                Transform::from_translation(base + rotation * corner).with_rotation(rotation),
+                ExternalForce::default(),
+                Velocity::default(),
+                ImpulseJoint::new(chassis, joint),
+                RoverWheel(index),
+                children![(
+                    // Rapier's cylinders run along y: turn it onto the axle (z).
+                    Collider::cylinder(0.5 * spec.wheel_width, spec.wheel_radius),
+                    ColliderMassProperties::Mass(spec.wheel_mass),
+                    Friction::coefficient(0.8),
+                    Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+                    // Forward (+x) is axle x up, so the axle is -z.
+                    SoilWheel::new(spec.wheel_radius, spec.wheel_width)
+                        .with_axle(Vec3::NEG_Z)
+                        .with_mode(setup.mode)
+                        .with_regularization(Regularization::ALL),
+                    RoverWheel(index),
+                )],
+            ))
+            .id()
+    });
+    (chassis, wheels)
+}
+
+/// A wheel body's index, spin and applied force.
+type WheelBody = (
+    &'static RoverWheel,
+    &'static Velocity,
+    &'static mut ExternalForce,
+);
+
+/// Applies the [`Drive`] as wheel torques about the axles (skid steering)
+/// through the [`motor`] law at each wheel's spin relative to the chassis,
+/// with the reactions on the chassis. Runs before the physics syncs.
+pub fn apply_drive(
+    drive: Res<Drive>,
+    lowering: Res<Lowering>,
+    mut chassis: Query<(&Transform, &Velocity, &mut ExternalForce), With<RoverChassis>>,
+    mut wheels: Query<WheelBody, (With<RigidBody>, Without<RoverChassis>)>,
+) {
+    let Ok((transform, chassis_velocity, mut chassis_force)) = chassis.single_mut() else {
+        return;
+    };
+    let axle = transform.rotation * Vec3::NEG_Z;
+    let (throttle, steer) = if lowered(&lowering) {
+        (
+            drive.throttle.clamp(-1.0, 1.0),
+            drive.steer.clamp(-1.0, 1.0),
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    let motor = motor();
+    let mut total = 0.0;
+    for (wheel, velocity, mut force) in &mut wheels {
+        // Left wheels (0, 2) slow down to turn left.
+        let side = if wheel.0 % 2 == 0 { -steer } else { steer };
+        let command = (throttle + side).clamp(-1.0, 1.0);
+        let spin = (velocity.angular - chassis_velocity.angular).dot(axle) * command.signum();
+        let torque = command * motor.torque(f64::from(spin)) as f32;
+        force.torque = axle * torque;
+        total += torque;
+    }
+    chassis_force.torque = -axle * total;
+}
+
+/// Accumulates [`Metrics`] after each physics step.
+pub fn measure(
+    mut metrics: ResMut<Metrics>,
+    chassis: Query<&Transform, With<RoverChassis>>,
+    wheels: Query<&SoilWheelTelemetry>,
+) {
+    let Ok(transform) = chassis.single() else {
+        return;
+    };
+    let p = transform.translation;
+    metrics.finite &= p.is_finite() && transform.rotation.is_finite();
+    metrics.upright &= (transform.rotation * Vec3::Y).y > 0.0;
+    if let Some(last) = metrics.last {
+        metrics.distance += p.distance(last);
+    }
+    metrics.last = Some(p);
+    metrics.steps += 1;
+    for t in &wheels {
+        if t.0.in_contact {
+            metrics.max_sinkage = metrics.max_sinkage.max(t.0.sinkage);
+            metrics.slip_sum += f64::from(t.0.slip.abs());
+            metrics.slip_count += 1;
+        }
+    }
+}
+
+/// Lowers the rover onto the soil: gravity ramps from 0 to g over
+/// [`LOWERING_SECONDS`] once the soils are registered, and again after a
+/// reset. A rover dropped onto a soil that only yields sinks to about twice
+/// its static sinkage and, in sand, bulldozes against ruts it cannot climb
+/// out of; lowered, it rests at its static sinkage.
+#[derive(Resource, Debug, Clone, Copy, Default, PartialEq)]
+pub struct Lowering {
+    /// Seconds since the rover was (re)spawned on registered soil.
+    pub elapsed: f32,
+}
+
+/// The lowering time \[s\].
+pub const LOWERING_SECONDS: f32 = 1.5;
+
+/// Standard gravity \[m/s^2\].
+pub const GRAVITY: f32 = 9.81;
+
+fn lower(
+    time: Res<Time>,
+    state: Res<TerramechState>,
+    mut lowering: ResMut<Lowering>,
+    mut config: Query<&mut RapierConfiguration>,
+) {
+    if !soils_ready(&state) {
+        lowering.elapsed = 0.0;
+    } else {
+        lowering.elapsed += time.delta_secs();
+    }
+    let scale = (lowering.elapsed / LOWERING_SECONDS).clamp(0.0, 1.0);
+    for mut c in &mut config {
+        c.gravity = Vec3::NEG_Y * GRAVITY * scale;
+    }
+}
+
+/// Whether the rover has been lowered onto the soil and may drive.
+pub fn lowered(lowering: &Lowering) -> bool {
+    lowering.elapsed >= LOWERING_SECONDS
+}
+
+/// Whether both soils have loaded and been registered.
+pub fn soils_ready(state: &TerramechState) -> bool {
+    state.plugin.soils.len() == 2
+}
+
+/// The physics set-up every rover app uses: bevy_rapier3d in `FixedUpdate`
+/// at `dt` with one Rapier step per run, the soil plugin, the drive and
+/// the metrics.
+pub fn add_rover_physics(app: &mut App, dt: f32) {
+    app.add_plugins((
+        RapierPhysicsPlugin::<bevy_terramech::TerramechHooks>::default().in_fixed_schedule(),
+        bevy_terramech::TerramechPlugin::default()
+            .with_stepping(rapier_terramech::SteppingStrategy::SplitSteps { steps: 4 }),
+    ))
+    .insert_resource(TimestepMode::Fixed { dt, substeps: 1 })
+    .insert_resource(Time::<Fixed>::from_seconds(f64::from(dt)))
+    .init_resource::<Drive>()
+    .init_resource::<Metrics>()
+    .init_resource::<Lowering>()
+    .add_systems(
+        FixedUpdate,
+        (lower, apply_drive).before(PhysicsSet::SyncBackend),
+    )
+    .add_systems(FixedUpdate, measure.after(PhysicsSet::Writeback));
+}
+
+/// The workspace's `assets/` folder.
+pub fn assets_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+}
+
+/// Bevy's asset plugin reading from [`assets_dir`].
+pub fn asset_plugin() -> AssetPlugin {
+    AssetPlugin {
+        file_path: assets_dir().display().to_string(),
+        ..AssetPlugin::default()
+    }
+}
+
+fn spawn_headless_world(
+    mut commands: Commands,
+    heightmap: Res<Heightmap>,
+    asset_server: Res<AssetServer>,
+    setup: Res<RoverSetup>,
+) {
+    spawn_terrain(&mut commands, &heightmap, &asset_server, setup.model);
+    spawn_rover(&mut commands, &heightmap, &setup);
+}
+
+/// A windowless app (MinimalPlugins, a manual `dt` time step) with the
+/// terrain and the rover of `setup`, stepped until the soil assets have
+/// loaded and the rover has been lowered onto them (see [`Lowering`]);
+/// None when the assets never load.
+pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<App> {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, asset_plugin(), TransformPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
+            std::time::Duration::from_secs_f32(dt),
+        ))
+        .insert_resource(setup)
+        .insert_resource(heightmap)
+        .add_systems(Startup, spawn_headless_world);
+    add_rover_physics(&mut app, dt);
+    for _ in 0..1200 {
+        if lowered(app.world().resource::<Lowering>()) {
+            *app.world_mut().resource_mut::<Metrics>() = Metrics::default();
+            return Some(app);
+        }
+        app.update();
+    }
+    None
+}

@@ -1,0 +1,94 @@
+//! The rover demo's world, headless: loose sand against firm ground, the
+//! ramp, and turning.
+
+use bevy::prelude::*;
+use terramech_workspace::bevy_rover::*;
+
+const DT: f32 = 1.0 / 60.0;
+
+fn heightmap() -> Heightmap {
+    Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap()
+}
+
+/// Drives the rover from (x, z) with `drive` for `seconds`; returns the
+/// metrics and the chassis transform.
+fn drive_from(x: f32, z: f32, drive: Drive, seconds: f32) -> (Metrics, Transform) {
+    let setup = RoverSetup {
+        start: Vec2::new(x, z),
+        ..RoverSetup::default()
+    };
+    let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
+    *app.world_mut().resource_mut::<Drive>() = drive;
+    for _ in 0..(seconds / DT) as usize {
+        app.update();
+    }
+    let world = app.world_mut();
+    let transform = *world
+        .query_filtered::<&Transform, With<RoverChassis>>()
+        .single(world)
+        .unwrap();
+    (*world.resource::<Metrics>(), transform)
+}
+
+const FULL: Drive = Drive {
+    throttle: 1.0,
+    steer: 0.0,
+};
+
+#[test]
+fn loose_sand_sinks_deeper_and_slips_more_than_firm_ground() {
+    let (firm, _) = drive_from(-60.0, -15.0, FULL, 8.0);
+    let (sand, _) = drive_from(-60.0, 15.0, FULL, 8.0);
+    println!("firm {firm:?}\nsand {sand:?}");
+    assert!(firm.finite && sand.finite && firm.upright && sand.upright);
+    assert!(
+        sand.max_sinkage > 1.5 * firm.max_sinkage,
+        "sinkage sand {} firm {}",
+        sand.max_sinkage,
+        firm.max_sinkage
+    );
+    assert!(
+        sand.mean_slip() > firm.mean_slip(),
+        "slip sand {} firm {}",
+        sand.mean_slip(),
+        firm.mean_slip()
+    );
+    assert!(firm.distance > 5.0, "firm distance {}", firm.distance);
+}
+
+#[test]
+fn climbs_the_firm_ramp_and_slows_on_the_sand_ramp() {
+    let (firm, firm_end) = drive_from(5.0, -15.0, FULL, 20.0);
+    let (sand, sand_end) = drive_from(5.0, 15.0, FULL, 20.0);
+    println!("firm {firm:?} {firm_end:?}\nsand {sand:?} {sand_end:?}");
+    assert!(
+        firm_end.translation.y > 4.0,
+        "firm ramp reached {}",
+        firm_end.translation
+    );
+    assert!(
+        sand_end.translation.x < firm_end.translation.x,
+        "sand {} vs firm {}",
+        sand_end.translation,
+        firm_end.translation
+    );
+}
+
+#[test]
+fn skid_steering_turns_the_rover() {
+    let (m, end) = drive_from(
+        -60.0,
+        -15.0,
+        Drive {
+            throttle: 0.0,
+            steer: 1.0,
+        },
+        10.0,
+    );
+    let heading = end.rotation * Vec3::X;
+    let yaw = heading.z.atan2(heading.x);
+    println!("{m:?} yaw {yaw}");
+    // Steering left turns the heading from +x towards -z.
+    assert!(yaw < -0.3, "yaw {yaw} rad");
+    assert!(m.upright);
+}
