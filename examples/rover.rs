@@ -385,14 +385,18 @@ fn camera_follow(
 
 fn hud(
     setup: Res<RoverSetup>,
-    chassis: Query<&Velocity, With<RoverChassis>>,
+    drive: Res<Drive>,
+    lowering: Res<Lowering>,
+    chassis: Query<(&Velocity, &Transform), With<RoverChassis>>,
     wheels: Query<(&RoverWheel, &SoilWheelTelemetry)>,
     mut text: Query<&mut Text, With<Hud>>,
 ) {
     let Ok(mut text) = text.single_mut() else {
         return;
     };
-    let speed = chassis.single().map_or(0.0, |v| v.linear.length());
+    let (speed, position) = chassis.single().map_or((0.0, Vec3::ZERO), |(v, t)| {
+        (v.linear.length(), t.translation)
+    });
     let model = match setup.model {
         ModelKind::WongReece => "Wong-Reece",
         ModelKind::ConeIndex(Decomposition::ForceEquivalent) => "cone index (force-eq.)",
@@ -402,7 +406,19 @@ fn hud(
         ApplicationMode::Implicit => "implicit",
         ApplicationMode::Explicit { .. } => "explicit",
     };
-    let mut s = format!("speed {speed:5.2} m/s   model {model} [M]   {mode} [E]   reset [R]\n");
+    let mut s = format!(
+        "speed {speed:5.2} m/s   at ({:.1}, {:.1}) m, height {:.1} m   throttle {:.1} steer {:.1}{}\nmodel {model} [M]   {mode} [E]   reset [R]\n",
+        position.x,
+        position.z,
+        position.y,
+        drive.throttle,
+        drive.steer,
+        if lowered(&lowering) {
+            ""
+        } else {
+            "   (lowering onto the soil)"
+        },
+    );
     s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil\n");
     let mut rows: Vec<_> = wheels.iter().collect();
     rows.sort_by_key(|(w, _)| w.0);

@@ -316,6 +316,9 @@ pub fn spawn_rover(
             .spawn((
                 RigidBody::Dynamic,
                 Transform::from_translation(base + rotation * corner).with_rotation(rotation),
+                // The wheel's mesh sits on its collider child; visibility
+                // propagates through the body.
+                Visibility::default(),
                 ExternalForce::default(),
                 Velocity::default(),
                 ImpulseJoint::new(chassis, joint),

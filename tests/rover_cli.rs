@@ -1,0 +1,78 @@
+//! The rover example as CI runs it: headless, it prints the documented JSON
+//! line; bad flags exit 2.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn example() -> PathBuf {
+    // Integration tests live in target/<profile>/deps; cargo builds the
+    // examples next door before running them.
+    let mut path = std::env::current_exe().unwrap();
+    path.pop();
+    path.pop();
+    path.join("examples").join("rover")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(example())
+        .args(args)
+        .output()
+        .expect("rover runs")
+}
+
+#[test]
+fn headless_course_prints_its_json_line() {
+    let out = run(&["--headless", "--seconds", "12"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text.lines().last().unwrap();
+    for key in [
+        "distance_m",
+        "max_sinkage_m",
+        "mean_slip",
+        "finite",
+        "upright",
+        "steps",
+    ] {
+        assert!(line.contains(&format!("\"{key}\":")), "{key} in {line}");
+    }
+    assert!(
+        line.contains("\"finite\":true") && line.contains("\"upright\":true"),
+        "{line}"
+    );
+    let distance: f64 = line
+        .split("\"distance_m\":")
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(distance > 10.0, "drove {distance} m in 12 s");
+}
+
+#[test]
+fn bad_flags_exit_2() {
+    for args in [
+        &["--headless", "--seconds", "-1"][..],
+        &["--frames", "0"],
+        &["--bogus"],
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            String::from_utf8(out.stderr)
+                .unwrap()
+                .trim_end()
+                .lines()
+                .count(),
+            1,
+            "{args:?}"
+        );
+    }
+}
