@@ -149,3 +149,61 @@ fn removing_the_wheel_component_and_despawning_do_not_panic() {
     let y = app.world().get::<Transform>(a).unwrap().translation.y;
     assert!(y.is_finite());
 }
+
+#[test]
+fn changing_the_soil_model_and_the_wheel_mode_takes_effect() {
+    let mut app = app();
+    let world = app.world_mut();
+    let ground = world
+        .spawn((
+            Collider::cuboid(5.0, 0.5, 5.0),
+            Transform::from_xyz(0.0, -0.5, 0.0),
+            SoilCollider::new(Preset::Table1.soil(), ModelKind::WongReece),
+        ))
+        .id();
+    let w = wheel(world, 0.0);
+    for _ in 0..30 {
+        app.update();
+    }
+    let handle = app.world().get::<RapierColliderHandle>(ground).unwrap().0;
+    let model = |app: &App| {
+        *app.world()
+            .resource::<bevy_terramech::TerramechState>()
+            .plugin
+            .soils
+            .get(handle)
+            .unwrap()
+    };
+    assert!(matches!(model(&app), Model::WongReece(_)));
+    app.world_mut()
+        .get_mut::<SoilCollider>(ground)
+        .unwrap()
+        .model = ModelKind::ConeIndex(terramech::Decomposition::TorqueEquivalent);
+    for _ in 0..120 {
+        app.update();
+    }
+    assert!(matches!(
+        model(&app),
+        Model::ConeIndex(_, terramech::Decomposition::TorqueEquivalent)
+    ));
+    let t = app.world().get::<SoilWheelTelemetry>(w).unwrap().0;
+    assert!(t.in_contact && t.mobility_number.is_some(), "{t:?}");
+    // Explicit application drops the wheel's joints.
+    let enabled_joints = |app: &mut App| {
+        let world = app.world_mut();
+        let mut q = world.query::<&bevy_rapier3d::plugin::context::RapierContextJoints>();
+        let joints = q.single(world).unwrap();
+        joints
+            .impulse_joints
+            .iter()
+            .filter(|(_, j)| j.data.is_enabled())
+            .count()
+    };
+    assert_eq!(enabled_joints(&mut app), 2);
+    app.world_mut().get_mut::<SoilWheel>(w).unwrap().mode =
+        rapier_terramech::ApplicationMode::Explicit { damping_ratio: 0.1 };
+    for _ in 0..5 {
+        app.update();
+    }
+    assert_eq!(enabled_joints(&mut app), 0);
+}

@@ -280,8 +280,8 @@ impl WheelSet {
     /// Registers `wheel`. Its collider gets `ActiveHooks::FILTER_CONTACT_PAIRS`
     /// (so the plugin's hooks see its pairs) and its body may rotate faster
     /// than Rapier's default cap of (pi/4)/dt, which would otherwise stop a
-    /// wheel at 47 rad/s at 60 Hz. A collider already registered is
-    /// replaced.
+    /// wheel at 47 rad/s at 60 Hz; the body is woken up. A collider already
+    /// registered is replaced.
     pub fn insert(
         &mut self,
         wheel: Wheel,
@@ -293,6 +293,9 @@ impl WheelSet {
             collider.set_active_hooks(hooks);
             if let Some(body) = collider.parent().and_then(|b| bodies.get_mut(b)) {
                 body.set_allow_fast_rotation(true);
+                // A sleeping wheel keeps its rows until it wakes; a new
+                // registration must take effect now.
+                body.wake_up(true);
             }
         }
         if let Some(old) = self.by_collider.get(&wheel.collider).copied() {
