@@ -1,22 +1,11 @@
 //! The drawbar_curve example as a user runs it.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn example() -> PathBuf {
-    // Integration tests live in target/<profile>/deps; cargo builds the
-    // examples next door before running them.
-    let mut path = std::env::current_exe().unwrap();
-    path.pop();
-    path.pop();
-    path.join("examples").join("drawbar_curve")
-}
+use std::process::Output;
 
 fn run(args: &[&str]) -> Output {
-    Command::new(example())
-        .args(args)
-        .output()
-        .expect("drawbar_curve runs")
+    common::run_example("drawbar_curve", args)
 }
 
 #[test]

@@ -1,23 +1,12 @@
 //! The rover example as CI runs it: headless, it prints the documented JSON
 //! line; bad flags exit 2.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn example() -> PathBuf {
-    // Integration tests live in target/<profile>/deps; cargo builds the
-    // examples next door before running them.
-    let mut path = std::env::current_exe().unwrap();
-    path.pop();
-    path.pop();
-    path.join("examples").join("rover")
-}
+use std::process::Output;
 
 fn run(args: &[&str]) -> Output {
-    Command::new(example())
-        .args(args)
-        .output()
-        .expect("rover runs")
+    common::run_example("rover", args)
 }
 
 #[test]

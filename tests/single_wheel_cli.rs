@@ -2,26 +2,15 @@
 //! the steady state the terramech crate predicts, the unstable explicit
 //! case is reported, and bad flags exit 2.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use std::process::Output;
 
 use terramech::steady::{Actuation, single_wheel_steady_state};
 use terramech::{Decomposition, Model, Preset, Support, Wheel};
 
-fn example() -> PathBuf {
-    // Integration tests live in target/<profile>/deps; cargo builds the
-    // examples next door before running them.
-    let mut path = std::env::current_exe().unwrap();
-    path.pop();
-    path.pop();
-    path.join("examples").join("single_wheel")
-}
-
 fn run(args: &[&str]) -> Output {
-    Command::new(example())
-        .args(args)
-        .output()
-        .expect("single_wheel runs")
+    common::run_example("single_wheel", args)
 }
 
 /// The value of `key` in the last stdout line's JSON object.
