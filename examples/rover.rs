@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
-use bevy_rapier3d::prelude::{RigidBody, Velocity};
+use bevy_rapier3d::prelude::Velocity;
 use bevy_terramech::{
     ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechDebugPlugin,
 };
@@ -346,17 +346,15 @@ fn switch_keys(
         }
     }
     if keys.just_pressed(KeyCode::KeyR) {
-        for entity in &rover {
-            commands.entity(entity).despawn();
-        }
-        spawn_rover(&mut commands, &heightmap, &setup);
-        *lowering = Lowering::default();
+        respawn_rover(
+            &mut commands,
+            rover.iter(),
+            &heightmap,
+            &setup,
+            &mut lowering,
+        );
     }
 }
-
-/// The rover's bodies: the chassis and the wheel bodies (whose children
-/// carry the wheel colliders).
-type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
 
 fn camera_follow(
     mut orbit: ResMut<Orbit>,

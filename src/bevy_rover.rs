@@ -4,22 +4,14 @@
 //! Shared by the `rover` example and its headless tests. Bevy is y up; the
 //! rover starts heading +x.
 
-use std::path::Path;
-
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::rapier::prelude::{HeightFieldFlags, SharedShape};
 use bevy_terramech::{ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechState};
 use rapier_terramech::{ApplicationMode, Regularization};
 
 use crate::rover::RoverSpec;
+pub use crate::terrain::{Heightmap, TERRAIN_HEIGHT, TERRAIN_X, TERRAIN_Z};
 
-/// Terrain extent along x \[m\] (the heightmap's width).
-pub const TERRAIN_X: f32 = 160.0;
-/// Terrain extent along z \[m\] (the heightmap's height).
-pub const TERRAIN_Z: f32 = 80.0;
-/// Height of a white heightmap pixel \[m\].
-pub const TERRAIN_HEIGHT: f32 = 10.0;
 /// The ramp climbs from x = 20 m to x = 50 m at 15 degrees.
 pub const RAMP_START_X: f32 = 20.0;
 /// The wheel motors: the paper's eq. (19) law with full torque up to
@@ -48,111 +40,39 @@ impl SoilRegion {
     }
 }
 
-/// The heightmap's heights \[m\], row-major by z then x.
-#[derive(Resource, Debug, Clone)]
-pub struct Heightmap {
-    /// Samples along x.
-    pub nx: usize,
-    /// Samples along z.
-    pub nz: usize,
-    /// heights\[j * nx + i\] at x = -TERRAIN_X/2 + i dx, z = -TERRAIN_Z/2 + j dz.
-    pub heights: Vec<f32>,
-}
-
-impl Heightmap {
-    /// Decodes a 16-bit (or 8-bit) greyscale PNG: black is 0 m, white
-    /// [`TERRAIN_HEIGHT`].
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-        let file = std::fs::File::open(path).map_err(|e| err(&e))?;
-        let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
-        decoder.set_transformations(png::Transformations::EXPAND);
-        let mut reader = decoder.read_info().map_err(|e| err(&e))?;
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).map_err(|e| err(&e))?;
-        let (nx, nz) = (info.width as usize, info.height as usize);
-        let channels = info.color_type.samples();
-        let heights = match info.bit_depth {
-            png::BitDepth::Sixteen => (0..nx * nz)
-                .map(|k| {
-                    let o = k * channels * 2;
-                    f32::from(u16::from_be_bytes([buf[o], buf[o + 1]])) / 65535.0
-                })
-                .collect::<Vec<_>>(),
-            png::BitDepth::Eight => (0..nx * nz)
-                .map(|k| f32::from(buf[k * channels]) / 255.0)
-                .collect(),
-            depth => return Err(err(&format!("unsupported bit depth {depth:?}"))),
-        };
-        if nx < 2 || nz < 3 {
-            return Err(err(&"the heightmap needs at least 2 x 3 samples"));
+/// The heights of `rows` (z indices) of `heightmap` as a heightfield
+/// collider and a render mesh, both centred on the rows' middle.
+fn region_collider_and_mesh(
+    heightmap: &Heightmap,
+    rows: std::ops::Range<usize>,
+) -> (Collider, Mesh, Vec3) {
+    let (shape, centre_z) = heightmap.heightfield(rows.clone());
+    let nx = heightmap.nx;
+    let (dx, dz) = heightmap.spacing();
+    let mut positions = Vec::with_capacity(rows.len() * nx);
+    for j in rows.clone() {
+        for i in 0..nx {
+            let x = -TERRAIN_X / 2.0 + i as f32 * dx;
+            let z = -TERRAIN_Z / 2.0 + j as f32 * dz - centre_z;
+            positions.push([x, heightmap.heights[j * nx + i], z]);
         }
-        Ok(Self {
-            nx,
-            nz,
-            heights: heights.into_iter().map(|h| h * TERRAIN_HEIGHT).collect(),
-        })
     }
-
-    /// The heights of rows `rows` (z indices), as a heightfield collider
-    /// and a render mesh, both centred on the rows' middle.
-    fn region(&self, rows: std::ops::Range<usize>) -> (Collider, Mesh, Vec3) {
-        let nrows = rows.len();
-        let (dx, dz) = (
-            TERRAIN_X / (self.nx - 1) as f32,
-            TERRAIN_Z / (self.nz - 1) as f32,
-        );
-        // Heightfield data is column-major: row (z) index + column (x) index * nrows.
-        let mut data = vec![0.0; nrows * self.nx];
-        for (r, j) in rows.clone().enumerate() {
-            for i in 0..self.nx {
-                data[r + i * nrows] = self.heights[j * self.nx + i];
-            }
+    let mut indices = Vec::new();
+    for r in 0..rows.len() as u32 - 1 {
+        for i in 0..nx as u32 - 1 {
+            let a = r * nx as u32 + i;
+            let b = a + nx as u32;
+            indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
         }
-        let extent_z = dz * (nrows - 1) as f32;
-        let scale = Vec3::new(TERRAIN_X, 1.0, extent_z);
-        let shape = SharedShape::heightfield_with_flags(
-            bevy_rapier3d::rapier::parry::utils::Array2::new(nrows, self.nx, data),
-            scale,
-            HeightFieldFlags::FIX_INTERNAL_EDGES,
-        );
-        let centre_z = -TERRAIN_Z / 2.0 + dz * (rows.start as f32 + (nrows - 1) as f32 / 2.0);
-        let mut positions = Vec::with_capacity(nrows * self.nx);
-        for j in rows.clone() {
-            for i in 0..self.nx {
-                let x = -TERRAIN_X / 2.0 + i as f32 * dx;
-                let z = -TERRAIN_Z / 2.0 + j as f32 * dz - centre_z;
-                positions.push([x, self.heights[j * self.nx + i], z]);
-            }
-        }
-        let mut indices = Vec::new();
-        for r in 0..nrows as u32 - 1 {
-            for i in 0..self.nx as u32 - 1 {
-                let a = r * self.nx as u32 + i;
-                let b = a + self.nx as u32;
-                indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
-            }
-        }
-        let mesh = Mesh::new(
-            bevy::mesh::PrimitiveTopology::TriangleList,
-            bevy::asset::RenderAssetUsages::default(),
-        )
-        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
-        .with_inserted_indices(bevy::mesh::Indices::U32(indices))
-        .with_computed_smooth_normals();
-        (Collider::from(shape), mesh, Vec3::new(0.0, 0.0, centre_z))
     }
-
-    /// The terrain height \[m\] at (x, z), nearest sample.
-    pub fn height_at(&self, x: f32, z: f32) -> f32 {
-        let i = (((x + TERRAIN_X / 2.0) / TERRAIN_X) * (self.nx - 1) as f32).round();
-        let j = (((z + TERRAIN_Z / 2.0) / TERRAIN_Z) * (self.nz - 1) as f32).round();
-        let (i, j) = (
-            (i.max(0.0) as usize).min(self.nx - 1),
-            (j.max(0.0) as usize).min(self.nz - 1),
-        );
-        self.heights[j * self.nx + i]
-    }
+    let mesh = Mesh::new(
+        bevy::mesh::PrimitiveTopology::TriangleList,
+        bevy::asset::RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_indices(bevy::mesh::Indices::U32(indices))
+    .with_computed_smooth_normals();
+    (Collider::from(shape), mesh, Vec3::new(0.0, 0.0, centre_z))
 }
 
 /// Marks the rover's chassis.
@@ -189,7 +109,16 @@ pub struct Metrics {
     pub upright: bool,
     /// Physics steps measured.
     pub steps: u64,
-    last: Option<Vec3>,
+    /// Fastest chassis speed \[m/s\].
+    pub max_speed: f32,
+    /// Largest |slip| of a wheel in contact \[-\].
+    pub max_slip: f32,
+    /// Largest normal force a wheel's soil applied \[N\].
+    pub max_normal: f32,
+    /// Wheel-steps whose model input was clamped (sinkage past the axle).
+    pub clamped: u64,
+    /// The chassis and where it was at the last step.
+    last: Option<(Entity, Vec3)>,
 }
 
 impl Default for Metrics {
@@ -202,6 +131,10 @@ impl Default for Metrics {
             finite: true,
             upright: true,
             steps: 0,
+            max_speed: 0.0,
+            max_slip: 0.0,
+            max_normal: 0.0,
+            clamped: 0,
             last: None,
         }
     }
@@ -250,15 +183,13 @@ pub fn spawn_terrain(
     asset_server: &AssetServer,
     model: ModelKind,
 ) -> Vec<(Entity, SoilRegion, Mesh)> {
-    let mid = heightmap.nz / 2;
-    let regions = [
-        (SoilRegion::Firm, 0..mid + 1),
-        (SoilRegion::Loose, mid..heightmap.nz),
-    ];
+    let regions = [SoilRegion::Firm, SoilRegion::Loose]
+        .into_iter()
+        .zip(heightmap.region_rows());
     regions
         .into_iter()
         .map(|(region, rows)| {
-            let (collider, mesh, centre) = heightmap.region(rows);
+            let (collider, mesh, centre) = region_collider_and_mesh(heightmap, rows);
             let entity = commands
                 .spawn((
                     collider,
@@ -342,6 +273,26 @@ pub fn spawn_rover(
     (chassis, wheels)
 }
 
+/// The rover's bodies: the chassis and the wheel bodies (whose children
+/// carry the wheel colliders).
+pub type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
+
+/// Replaces the rover's bodies `rover` by a new rover at `setup`'s start,
+/// lowered again.
+pub fn respawn_rover(
+    commands: &mut Commands,
+    rover: impl IntoIterator<Item = Entity>,
+    heightmap: &Heightmap,
+    setup: &RoverSetup,
+    lowering: &mut Lowering,
+) {
+    for entity in rover {
+        commands.entity(entity).despawn();
+    }
+    spawn_rover(commands, heightmap, setup);
+    *lowering = Lowering::default();
+}
+
 /// A wheel body's index, spin and applied force.
 type WheelBody = (
     &'static RoverWheel,
@@ -387,25 +338,36 @@ pub fn apply_drive(
 /// Accumulates [`Metrics`] after each physics step.
 pub fn measure(
     mut metrics: ResMut<Metrics>,
-    chassis: Query<&Transform, With<RoverChassis>>,
+    chassis: Query<(Entity, &Transform, &Velocity), With<RoverChassis>>,
     wheels: Query<&SoilWheelTelemetry>,
 ) {
-    let Ok(transform) = chassis.single() else {
+    let Ok((entity, transform, velocity)) = chassis.single() else {
         return;
     };
     let p = transform.translation;
-    metrics.finite &= p.is_finite() && transform.rotation.is_finite();
+    metrics.finite &= p.is_finite()
+        && transform.rotation.is_finite()
+        && velocity.linear.is_finite()
+        && velocity.angular.is_finite();
     metrics.upright &= (transform.rotation * Vec3::Y).y > 0.0;
-    if let Some(last) = metrics.last {
+    // A respawned rover is a new chassis: its jump is no distance.
+    if let Some((_, last)) = metrics.last.filter(|(e, _)| *e == entity) {
         metrics.distance += p.distance(last);
     }
-    metrics.last = Some(p);
+    metrics.last = Some((entity, p));
     metrics.steps += 1;
+    metrics.max_speed = metrics.max_speed.max(velocity.linear.length());
     for t in &wheels {
-        if t.0.in_contact {
-            metrics.max_sinkage = metrics.max_sinkage.max(t.0.sinkage);
-            metrics.slip_sum += f64::from(t.0.slip.abs());
+        let t = &t.0;
+        let normal = t.component(rapier_terramech::Component::Normal).applied;
+        metrics.finite &= t.sinkage.is_finite() && normal.is_finite();
+        if t.in_contact {
+            metrics.max_sinkage = metrics.max_sinkage.max(t.sinkage);
+            metrics.slip_sum += f64::from(t.slip.abs());
             metrics.slip_count += 1;
+            metrics.max_slip = metrics.max_slip.max(t.slip.abs());
+            metrics.max_normal = metrics.max_normal.max(normal);
+            metrics.clamped += u64::from(t.clamped);
         }
     }
 }
@@ -477,7 +439,7 @@ pub fn add_rover_physics(app: &mut App, dt: f32) {
 
 /// The workspace's `assets/` folder.
 pub fn assets_dir() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
 }
 
 /// Bevy's asset plugin reading from [`assets_dir`].

@@ -6,6 +6,7 @@ pub mod plot;
 pub mod rig;
 pub mod rover;
 pub mod single_wheel;
+pub mod terrain;
 pub mod world;
 
 use std::fmt::Display;

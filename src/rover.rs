@@ -2,7 +2,7 @@
 //! world (z up, heading +x): a chassis box and four driven wheels on
 //! revolute joints, each wheel a soil wheel of the plugin.
 
-use rapier_terramech::{ApplicationMode, Terramech, WheelBuilder, WheelHandle};
+use rapier_terramech::{ApplicationMode, Regularization, Terramech, WheelBuilder, WheelHandle};
 use rapier3d::prelude::*;
 
 /// The rover's dimensions and masses (SI). The default carries about the
@@ -42,6 +42,17 @@ impl Default for RoverSpec {
     }
 }
 
+/// How a rover's wheels are registered with the soil plugin.
+#[derive(Debug)]
+pub struct SoilWheels<'a> {
+    /// The plugin.
+    pub plugin: &'a mut Terramech,
+    /// The wheels' application mode.
+    pub mode: ApplicationMode,
+    /// The wheels' regularized rows.
+    pub regularization: Regularization,
+}
+
 /// A spawned rover.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rover {
@@ -49,23 +60,24 @@ pub struct Rover {
     pub chassis: RigidBodyHandle,
     /// Wheel bodies: front-left, front-right, rear-left, rear-right.
     pub wheel_bodies: [RigidBodyHandle; 4],
-    /// The wheels in the plugin, in the same order.
-    pub wheels: [WheelHandle; 4],
+    /// The wheels in the plugin, in the same order; None for a rover on
+    /// rigid contacts.
+    pub wheels: Option<[WheelHandle; 4]>,
     /// The wheel colliders, in the same order.
     pub wheel_colliders: [ColliderHandle; 4],
 }
 
 impl Rover {
     /// Spawns a rover with its wheels' lowest points on the plane z = 0 of
-    /// `pose`, heading along the pose's x.
+    /// `pose`, heading along the pose's x; its wheels are soil wheels of
+    /// `soil`'s plugin, or plain rigid cylinders without it.
     pub fn spawn(
         spec: &RoverSpec,
         pose: Pose,
         bodies: &mut RigidBodySet,
         colliders: &mut ColliderSet,
         impulse_joints: &mut ImpulseJointSet,
-        plugin: &mut Terramech,
-        mode: ApplicationMode,
+        mut soil: Option<SoilWheels<'_>>,
     ) -> Self {
         let axle_height = spec.wheel_radius;
         let chassis_offset = Vector::new(0.0, 0.0, axle_height + 0.1);
@@ -110,19 +122,22 @@ impl Rover {
                 .local_anchor2(Vector::ZERO)
                 .contacts_enabled(false);
             impulse_joints.insert(chassis, body, joint, true);
-            let wheel = WheelBuilder::new(collider, spec.wheel_radius, spec.wheel_width)
-                .axle(Vector::Y)
-                .mode(mode)
-                .build()
-                .expect("the rover's wheel parameters are valid");
-            wheels.push(plugin.wheels.insert(wheel, colliders, bodies));
+            if let Some(soil) = soil.as_mut() {
+                let wheel = WheelBuilder::new(collider, spec.wheel_radius, spec.wheel_width)
+                    .axle(Vector::Y)
+                    .mode(soil.mode)
+                    .regularization(soil.regularization)
+                    .build()
+                    .expect("the rover's wheel parameters are valid");
+                wheels.push(soil.plugin.wheels.insert(wheel, colliders, bodies));
+            }
             wheel_bodies[k] = body;
             wheel_colliders[k] = collider;
         }
         Self {
             chassis,
             wheel_bodies,
-            wheels: [wheels[0], wheels[1], wheels[2], wheels[3]],
+            wheels: wheels.try_into().ok(),
             wheel_colliders,
         }
     }

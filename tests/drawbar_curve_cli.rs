@@ -112,13 +112,7 @@ fn bad_input_exits_2_with_one_line_naming_the_problem() {
         (&["--radius", "0"], "radius = 0"),
         (&["--frobnicate"], "--frobnicate"),
     ];
-    for (args, needle) in cases {
-        let out = run(args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let stderr = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    }
+    common::assert_bad_input_exits_2("drawbar_curve", &cases);
     std::fs::remove_dir_all(&dir).unwrap();
     let help = run(&["--help"]);
     assert!(help.status.success());

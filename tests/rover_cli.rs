@@ -47,21 +47,12 @@ fn headless_course_prints_its_json_line() {
 
 #[test]
 fn bad_flags_exit_2() {
-    for args in [
-        &["--headless", "--seconds", "-1"][..],
-        &["--frames", "0"],
-        &["--bogus"],
-    ] {
-        let out = run(args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert_eq!(
-            String::from_utf8(out.stderr)
-                .unwrap()
-                .trim_end()
-                .lines()
-                .count(),
-            1,
-            "{args:?}"
-        );
-    }
+    common::assert_bad_input_exits_2(
+        "rover",
+        &[
+            (&["--headless", "--seconds", "-1"], "--seconds"),
+            (&["--frames", "0"], "--frames"),
+            (&["--bogus"], "--bogus"),
+        ],
+    );
 }

@@ -1,10 +1,10 @@
 //! The four-wheel rover on soil in plain Rapier: it drives, turns by skid
 //! steering, and holds a slope sideways.
 
-use rapier_terramech::ApplicationMode;
+use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use terramech_workspace::rover::{Rover, RoverSpec};
+use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
 use terramech_workspace::world::SoilWorld;
 
 /// A rover on a soil box tilted by `roll` about the heading (x).
@@ -25,8 +25,11 @@ fn rover_on(preset: Preset, roll: f32) -> (SoilWorld, Rover) {
         &mut world.bodies,
         &mut world.colliders,
         &mut world.impulse_joints,
-        plugin,
-        ApplicationMode::Implicit,
+        Some(SoilWheels {
+            plugin,
+            mode: ApplicationMode::Implicit,
+            regularization: Regularization::default(),
+        }),
     );
     (world, rover)
 }

@@ -187,11 +187,5 @@ fn invalid_flags_exit_2_with_a_message() {
         (&["--mode", "explicit", "--damping", "-1"], "--damping = -1"),
         (&["--t-max", "nan"], "--t-max = NaN"),
     ];
-    for (args, needle) in cases {
-        let out = run(args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let stderr = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    }
+    common::assert_bad_input_exits_2("single_wheel", &cases);
 }

@@ -175,7 +175,10 @@ fn slipping_wheel_at_16ms_accelerates_as_the_exact_mlcp_and_the_1ms_run() {
     }
     let fine_a = f64::from(fine.vx()) / 0.016;
     let fine_alpha = (f64::from(fine.omega()) - f64::from(omega)) / 0.016;
-    for stepping in [SteppingStrategy::default(), SteppingStrategy::SingleSubstep] {
+    for stepping in [
+        SteppingStrategy::SplitSteps { steps: 4 },
+        SteppingStrategy::SingleSubstep,
+    ] {
         let mut rig = slipping_rig(h, omega, stepping);
         rig.step();
         let a = f64::from(rig.vx()) / f64::from(h);

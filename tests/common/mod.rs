@@ -22,3 +22,19 @@ pub fn run_example(name: &str, args: &[&str]) -> Output {
         .output()
         .unwrap_or_else(|e| panic!("{name} runs: {e}"))
 }
+
+/// Runs example `name` with each of `cases`' arguments and checks that it
+/// exits with code 2 and one line on stderr containing the case's needle.
+pub fn assert_bad_input_exits_2(name: &str, cases: &[(&[&str], &str)]) {
+    for (args, needle) in cases {
+        let out = run_example(name, args);
+        assert_eq!(out.status.code(), Some(2), "{name} {args:?}");
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(
+            stderr.trim_end().lines().count(),
+            1,
+            "{name} {args:?}: {stderr}"
+        );
+        assert!(stderr.contains(needle), "{name} {args:?}: {stderr}");
+    }
+}

@@ -6,8 +6,8 @@ use bevy_rapier3d::prelude::*;
 
 use crate::plugin::TerramechState;
 
-/// bevy_rapier3d physics hooks: wheel-soil pairs keep their manifolds but
-/// get no rigid response; every other pair goes to the user's hooks `U`
+/// bevy_rapier3d physics hooks: wheel-soil pairs are filtered out as by
+/// `rapier_terramech::TerramechHooks`; every other pair goes to the user's hooks `U`
 /// (`()` by default, which keeps Rapier's default response). Use it as
 /// `RapierPhysicsPlugin::<TerramechHooks<YourHooks>>`.
 #[derive(SystemParam)]
@@ -28,7 +28,7 @@ where
             .as_ref()
             .is_some_and(|s| s.plugin.is_wheel_soil_pair(a, b))
         {
-            return Some(SolverFlags::empty());
+            return None;
         }
         self.user.filter_contact_pair(context)
     }

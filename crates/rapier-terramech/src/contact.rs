@@ -27,8 +27,8 @@ pub(crate) struct ContactFrame {
 ///
 /// The nearest surface point to the centre gives the normal and the
 /// sinkage r - distance, exact for a round wheel on any surface shape,
-/// slopes included. A heightfield has no inside, so a centre below its
-/// surface is detected by the normal pointing against the surface's up.
+/// slopes included; a centre inside the shape (or behind a heightfield's
+/// surface) gives r + distance.
 pub(crate) fn contact_with(
     handle: ColliderHandle,
     collider: &Collider,
@@ -37,7 +37,13 @@ pub(crate) fn contact_with(
     axle_ws: Vector,
     radius: f32,
 ) -> Option<ContactFrame> {
-    let projection = collider.shape().project_point(pose_ws, centre_ws, false);
+    // A surface within one radius of the centre is every sinkage in
+    // [0, 2r] (centre above or below it); the bounded search visits only
+    // the heightfield cells under the wheel instead of a cell-wide
+    // neighbourhood.
+    let projection = collider
+        .shape()
+        .project_point_with_max_dist(pose_ws, centre_ws, false, radius)?;
     let offset = centre_ws - projection.point;
     let distance = offset.length();
     if !distance.is_finite() || distance < 1e-6 * radius {

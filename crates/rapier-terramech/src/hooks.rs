@@ -8,9 +8,10 @@ use crate::soil::SoilSet;
 use crate::wheel::WheelSet;
 
 /// Physics hooks wrapping the user's: a pair of a wheel collider and a soil
-/// collider keeps its contact manifolds (the plugin reads them to find
-/// candidate soils) but gets no rigid solver response; every other pair is
-/// forwarded to `user`.
+/// collider is filtered out of contact computation (the plugin finds the
+/// contact itself with a direct query; the pair stays in the narrow phase
+/// as a candidate, without manifolds, solver response or contact events);
+/// every other pair is forwarded to `user`.
 ///
 /// Wheel colliders are given `ActiveHooks::FILTER_CONTACT_PAIRS` when they
 /// are added to a [`WheelSet`], so Rapier asks these hooks about every pair
@@ -53,7 +54,10 @@ impl<H: PhysicsHooks + ?Sized> PhysicsHooks for TerramechHooks<'_, H> {
             context.collider1,
             context.collider2,
         ) {
-            Some(SolverFlags::empty())
+            // None rather than an empty solver mask: the narrow phase then
+            // skips the pair's manifolds, the costliest part of a wheel on a
+            // heightfield, which the plugin never reads.
+            None
         } else {
             self.user.filter_contact_pair(context)
         }

@@ -27,7 +27,7 @@ mod soil;
 mod wheel;
 
 pub use hooks::TerramechHooks;
-pub use pipeline::{SteppingStrategy, Terramech, TerramechSettings};
+pub use pipeline::{StepTimings, SteppingStrategy, Terramech, TerramechSettings};
 pub use soil::SoilSet;
 pub use terramech;
 pub use wheel::{

@@ -1,5 +1,7 @@
 //! The per-step work: contact, model, rows; and the stepping strategies.
 
+use std::time::{Duration, Instant};
+
 use rapier3d::math::{Matrix, Pose, Rotation};
 use rapier3d::prelude::*;
 use terramech::{Model, Slip};
@@ -22,17 +24,25 @@ use crate::wheel::{
 pub enum SteppingStrategy {
     /// Step Rapier `steps` times at dt / `steps` with one solver substep
     /// each, rebuilding the rows before each. The rest of the world is
-    /// solved as with Rapier's default `steps` substeps; the cost is about
-    /// twice a default step (each Rapier step runs collision detection),
-    /// and event handlers see `steps` steps. The default, with 4.
+    /// solved as with Rapier's default `steps` substeps; collision detection
+    /// runs `steps` times, so a step costs 1 to 2 times a rigid-contact
+    /// step (about 1 with a hundred rovers, `rover_bench`), and event
+    /// handlers see `steps` steps. The default, with 4: at 16 ms
+    /// it reproduces the paper's single-wheel claims (`tests/paper_section4.rs`),
+    /// which one substep of 16 ms does not (the yield-only soil's bound
+    /// lags a whole step and the wheel sinks deeper).
     SplitSteps {
         /// Rapier steps per call, >= 1.
         steps: u32,
     },
     /// One Rapier step with a single solver substep for the whole world
     /// (`num_solver_iterations` = 1, `num_internal_pgs_iterations` raised to
-    /// at least 4): the paper's eq. (14), about 0.6x a default step, but
-    /// articulated chains with large mass ratios may lose stability.
+    /// at least 4): the paper's eq. (14) at the full step. The choice for
+    /// large fleets: it costs a third of a rigid-contact Rapier step where
+    /// `SplitSteps { steps: 4 }` costs about one (the `rover_bench`
+    /// example), but articulated chains with large mass ratios (a 10-link
+    /// pendulum with a 100:1 tip mass) may lose stability, and at 16 ms a
+    /// yield-only soil's wheel sinks deeper than with split steps.
     SingleSubstep,
     /// The caller's integration parameters, rows built once per step: exact
     /// at small steps (1 ms), wrong for fast spin at large ones.
@@ -68,6 +78,18 @@ impl Default for TerramechSettings {
     }
 }
 
+/// Wall-clock times of the last [`Terramech::step`], summed over its Rapier
+/// steps: the plugin's own work against Rapier's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepTimings {
+    /// In [`Terramech::pre_step`].
+    pub pre_step: Duration,
+    /// In Rapier's `PhysicsPipeline::step`.
+    pub rapier: Duration,
+    /// In [`Terramech::post_step`].
+    pub post_step: Duration,
+}
+
 /// The plugin: soils, wheels and the per-step work.
 #[derive(Debug, Clone, Default)]
 pub struct Terramech {
@@ -79,6 +101,7 @@ pub struct Terramech {
     pub settings: TerramechSettings,
     anchor: Option<RigidBodyHandle>,
     saved: Vec<SavedForces>,
+    timings: StepTimings,
 }
 
 /// A body's user force and torque before the pre-step added to them, so the
@@ -149,6 +172,11 @@ impl Terramech {
         self.anchor
     }
 
+    /// Where the last [`Terramech::step`] spent its time.
+    pub fn timings(&self) -> StepTimings {
+        self.timings
+    }
+
     /// Whether the collider pair (`a`, `b`) is a wheel on soil, whose rigid
     /// response the plugin's hooks remove: for engines that wrap hooks
     /// their own way.
@@ -197,8 +225,11 @@ impl Terramech {
             }
             SteppingStrategy::Unchanged => 1,
         };
+        let mut timings = StepTimings::default();
         for _ in 0..steps {
+            let start = Instant::now();
             self.pre_step(&params, bodies, colliders, narrow_phase, impulse_joints);
+            let pre_step_end = Instant::now();
             let wrapped = TerramechHooks::new(&self.soils, &self.wheels, hooks);
             pipeline.step(
                 gravity,
@@ -214,8 +245,13 @@ impl Terramech {
                 &wrapped,
                 events,
             );
+            let rapier_end = Instant::now();
             self.post_step(&params, bodies, impulse_joints);
+            timings.pre_step += pre_step_end - start;
+            timings.rapier += rapier_end - pre_step_end;
+            timings.post_step += rapier_end.elapsed();
         }
+        self.timings = timings;
     }
 
     /// Before one Rapier step with `params`: finds each wheel's soil contact
@@ -251,7 +287,14 @@ impl Terramech {
             if sleeping {
                 continue;
             }
-            let state = WheelState::read(wheel, bodies, colliders, narrow_phase, soils);
+            let state = WheelState::read(
+                wheel,
+                bodies,
+                colliders,
+                narrow_phase,
+                impulse_joints,
+                soils,
+            );
             let Some(state) = state else {
                 disable_joints(wheel, impulse_joints);
                 wheel.telemetry = WheelTelemetry::default();
@@ -388,6 +431,10 @@ struct WheelState {
     u_rim_lateral: f32,
     /// Spin relative to the soil about the spin axis \[rad/s\].
     spin: f32,
+    /// The mass the wheel carries \[kg\]: its body's, and each dynamic body
+    /// jointed to it shared equally among that body's dynamic joints (a
+    /// chassis on four wheels puts a quarter on each).
+    supported_mass: f32,
 }
 
 impl WheelState {
@@ -396,6 +443,7 @@ impl WheelState {
         bodies: &RigidBodySet,
         colliders: &ColliderSet,
         narrow_phase: &NarrowPhase,
+        impulse_joints: &ImpulseJointSet,
         soils: &SoilSet,
     ) -> Option<Self> {
         let collider = colliders.get(wheel.collider)?;
@@ -441,6 +489,20 @@ impl WheelState {
         let v_centre = relative(centre_ws);
         let v_point = relative(contact.point_ws);
         let spin_axis_ws = contact.normal_ws.cross(contact.forward_ws);
+        let dynamic_neighbours = |of: RigidBodyHandle| {
+            impulse_joints
+                .attached_joints(of)
+                .filter_map(move |(b1, b2, _, _)| {
+                    let other = if b1 == of { b2 } else { b1 };
+                    bodies
+                        .get(other)
+                        .filter(|b| b.is_dynamic())
+                        .map(|b| (other, b))
+                })
+        };
+        let carried: f32 = dynamic_neighbours(body_handle)
+            .map(|(other, b)| b.mass() / dynamic_neighbours(other).count().max(1) as f32)
+            .sum();
         let state = Self {
             body: body_handle,
             model,
@@ -453,6 +515,7 @@ impl WheelState {
             u_traction: v_point.dot(contact.forward_ws),
             u_rim_lateral: v_point.dot(contact.lateral_ws),
             spin: omega.dot(spin_axis_ws),
+            supported_mass: body.mass() + carried,
         };
         let finite = [
             state.u_normal,
@@ -461,6 +524,7 @@ impl WheelState {
             state.u_traction,
             state.u_rim_lateral,
             state.spin,
+            state.supported_mass,
         ]
         .iter()
         .all(|v| v.is_finite());
@@ -484,73 +548,99 @@ impl WheelState {
             .u_lateral
             .atan2(self.u_forward.abs().max(settings.slip_speed_floor));
         let u_normal = f64::from(self.u_normal);
+        let reg = wheel.regularization;
+        // Full-slip values bound the regularized rows and nothing else.
+        let needs_full_slip = reg.traction || reg.compaction || reg.residual_torque;
+        let full_slip_ratio = slip.direction.signum();
         let mut normal_row;
-        let (desired, full_slip, mobility_number, tangent_stiffness, arc, shear_k) =
-            match &self.model {
-                Model::WongReece(soil) => {
-                    let evaluate =
-                        |i: f64| soil.reaction(geometry, sinkage, i).mirrored(slip.direction);
-                    let desired = evaluate(slip.ratio);
-                    let full = evaluate(slip.direction.signum());
-                    let normal = desired.normal.max(0.0);
-                    normal_row = Row {
-                        lower: 0.0,
-                        upper: normal as f32,
-                        ..Row::default()
-                    };
-                    // The tangent stiffness dF_n/dz, needed only for explicit
-                    // damping.
-                    let damped = matches!(
-                        wheel.mode,
-                        ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
-                    );
-                    let k = if damped {
-                        let above = (sinkage + 1e-4 * r).min(r);
-                        let below = (sinkage - 1e-4 * r).max(0.0);
-                        let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
-                        (normal(above) - normal(below)) / (above - below)
-                    } else {
-                        0.0
-                    };
-                    let angles = soil.contact_angles(geometry, sinkage, slip.ratio);
-                    let arc = r * (angles.theta_f - angles.theta_r);
-                    (desired, full, None, k, arc, soil.params().shear_modulus_k)
-                }
-                Model::ConeIndex(soil, decomposition) => {
-                    let p = soil.params();
-                    let (k_z, d_z) = (p.stiffness_kz, p.damping_dz);
-                    // Implicit spring-damper: F = k_z z^(k+1) - d_z u_n with
-                    // z^(k+1) = z^k - h u_n is the regularized row
-                    // F = -D (u_n - u_R), D = k_z h + d_z, u_R = k_z z^k / D.
-                    let h = f64::from(substep_dt);
-                    let d = k_z * h + d_z;
-                    let upper = k_z * (sinkage + r) + d_z * u_normal.abs();
-                    normal_row = Row {
-                        lower: 0.0,
-                        upper: upper as f32,
-                        damping: d as f32,
-                        target: (k_z * sinkage / d) as f32,
-                    };
-                    let load = (k_z * sinkage - d_z * u_normal).max(0.0);
-                    let evaluate = |i: f64| {
-                        soil.evaluate(geometry, load, i)
-                            .reaction(*decomposition, r, load)
-                            .mirrored(slip.direction)
-                    };
-                    let desired = evaluate(slip.ratio);
-                    let full = evaluate(slip.direction.signum());
-                    let bn = soil.mobility_number(geometry, load);
-                    let arc = r * geometry.entry_angle(sinkage);
-                    (
-                        desired,
-                        full,
-                        bn.is_finite().then_some(bn as f32),
-                        k_z,
-                        arc,
-                        CONE_INDEX_LATERAL_SHEAR_K,
-                    )
-                }
-            };
+        let (
+            desired,
+            full_slip,
+            lateral_capacity,
+            mobility_number,
+            tangent_stiffness,
+            arc,
+            shear_k,
+        ) = match &self.model {
+            Model::WongReece(soil) => {
+                let resultants = soil.resultants(geometry, sinkage, slip.ratio);
+                let desired = resultants.equivalent(r).mirrored(slip.direction);
+                let full_slip = if needs_full_slip {
+                    soil.reaction(geometry, sinkage, full_slip_ratio)
+                        .mirrored(slip.direction)
+                } else {
+                    desired
+                };
+                let normal = desired.normal.max(0.0);
+                normal_row = Row {
+                    lower: 0.0,
+                    upper: normal as f32,
+                    ..Row::default()
+                };
+                // The tangent stiffness dF_n/dz, needed only for explicit
+                // damping.
+                let damped = matches!(
+                    wheel.mode,
+                    ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
+                );
+                let k = if damped {
+                    let above = (sinkage + 1e-4 * r).min(r);
+                    let below = (sinkage - 1e-4 * r).max(0.0);
+                    let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
+                    (normal(above) - normal(below)) / (above - below)
+                } else {
+                    0.0
+                };
+                let angles = resultants.angles;
+                let arc = r * (angles.theta_f - angles.theta_r);
+                (
+                    desired,
+                    full_slip,
+                    resultants.shear_strength,
+                    None,
+                    k,
+                    arc,
+                    soil.params().shear_modulus_k,
+                )
+            }
+            Model::ConeIndex(soil, decomposition) => {
+                let p = soil.params();
+                let (k_z, d_z) = (p.stiffness_kz, p.damping_dz);
+                // Implicit spring-damper: F = k_z z^(k+1) - d_z u_n with
+                // z^(k+1) = z^k - h u_n is the regularized row
+                // F = -D (u_n - u_R), D = k_z h + d_z, u_R = k_z z^k / D.
+                let h = f64::from(substep_dt);
+                let d = k_z * h + d_z;
+                let upper = k_z * (sinkage + r) + d_z * u_normal.abs();
+                normal_row = Row {
+                    lower: 0.0,
+                    upper: upper as f32,
+                    damping: d as f32,
+                    target: (k_z * sinkage / d) as f32,
+                };
+                let load = (k_z * sinkage - d_z * u_normal).max(0.0);
+                let evaluate = |i: f64| {
+                    soil.evaluate(geometry, load, i)
+                        .reaction(*decomposition, r, load)
+                        .mirrored(slip.direction)
+                };
+                let desired = evaluate(slip.ratio);
+                // The model has no stress distribution: its full-slip
+                // traction stands for the shear strength (cheap here).
+                let full_slip = evaluate(full_slip_ratio);
+                let bn = soil.mobility_number(geometry, load);
+                let arc = r * geometry.entry_angle(sinkage);
+                (
+                    desired,
+                    full_slip,
+                    full_slip.traction.abs(),
+                    bn.is_finite().then_some(bn as f32),
+                    k_z,
+                    arc,
+                    CONE_INDEX_LATERAL_SHEAR_K,
+                )
+            }
+        };
         let values = [
             desired.normal,
             desired.traction,
@@ -559,11 +649,23 @@ impl WheelState {
             full_slip.traction,
             full_slip.compaction,
             full_slip.residual_torque,
+            lateral_capacity,
             tangent_stiffness,
         ];
-        if !values.iter().all(|v| v.is_finite()) {
+        // The rows are f32: a force finite in f64 can still overflow there.
+        if !values.iter().all(|&v| (v as f32).is_finite()) {
             return None;
         }
+        // The offset that makes [0, F_n] exact must be cancelled by the motor
+        // within the solve's few iterations, so a bound far above the force
+        // the step uses (a nearly rigid soil bears meganewtons) leaves a
+        // residual that launches the wheel. The bound is held to what stops
+        // the carried mass within one substep and holds it at 4 g (2 g
+        // stalled the demo rover where its ramp meets the plain): where
+        // that is less than F_n the soil yields a little further this step,
+        // and the approach speed raises the bound for the next.
+        let cap = self.supported_mass * (self.u_normal.abs() / substep_dt + 4.0 * 9.81);
+        normal_row.upper = normal_row.upper.min(cap);
         // The regularized normal row's target moves the offset's mid-point
         // into the damping law: with the offset c applied as a force the
         // motor must give -D (u - u_R) - c = -D (u - (u_R - c / D)).
@@ -571,7 +673,6 @@ impl WheelState {
         if normal_row.damping > 0.0 {
             normal_row.target -= offset / normal_row.damping;
         }
-        let reg = wheel.regularization;
         let floor = settings.regularization_speed_floor;
         let row = |regularized: bool, desired: f64, full: f64, u: f32| {
             if regularized {
@@ -583,11 +684,10 @@ impl WheelState {
         // Lateral: Janosi-Hanamoto shear along the lateral shear
         // displacement j_y = r (1 - i)(theta_f - theta) tan(beta) (Ishigami
         // et al. 2007, J. Field Robotics 24(3)), averaged over the arc, with
-        // the soil's full-slip shear capacity (the longitudinal traction at
-        // slip 1, taken as isotropic) as its limit. A spinning wheel
-        // (i -> 1) loses lateral grip, which lets skid steering turn; a wheel
-        // at rest holds its full capacity, which parks it on a side slope.
-        let capacity = full_slip.traction.abs();
+        // the patch's shear strength as its limit. A spinning wheel (i -> 1)
+        // loses lateral grip, which lets skid steering turn; a wheel at rest
+        // holds its full capacity, which parks it on a side slope.
+        let capacity = lateral_capacity;
         let floor_speed = f64::from(settings.slip_speed_floor);
         let tan_beta =
             f64::from(self.u_lateral).abs() / f64::from(self.u_forward).abs().max(floor_speed);

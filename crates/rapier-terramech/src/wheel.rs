@@ -239,6 +239,16 @@ impl Wheel {
         &self.telemetry
     }
 
+    /// How the reaction is applied.
+    pub fn mode(&self) -> ApplicationMode {
+        self.mode
+    }
+
+    /// Which rows are regularized.
+    pub fn regularization(&self) -> Regularization {
+        self.regularization
+    }
+
     /// Switches implicit/explicit application from the next step on.
     pub fn set_mode(&mut self, mode: ApplicationMode) {
         self.mode = mode;

@@ -34,6 +34,7 @@ mod roots;
 pub mod slip;
 pub mod soil;
 pub mod steady;
+mod trig;
 pub mod wheel;
 pub mod wong_reece;
 

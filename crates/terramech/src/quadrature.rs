@@ -41,16 +41,58 @@ pub(crate) const WEIGHTS: [f64; 16] = [
     0.013576229705877048,
 ];
 
+/// Gauss-Legendre nodes on [0, 1], 14 points, from Newton's iteration on
+/// P_14 in 50-digit arithmetic.
+pub(crate) const NODES_14: [f64; 14] = [
+    0.006858095651593831,
+    0.03578255816821324,
+    0.0863993424651175,
+    0.15635354759415726,
+    0.24237568182092295,
+    0.3404438155360551,
+    0.44597252564632817,
+    0.5540274743536718,
+    0.6595561844639449,
+    0.757624318179077,
+    0.8436464524058427,
+    0.9136006575348825,
+    0.9642174418317867,
+    0.9931419043484062,
+];
+/// The weights of [`NODES_14`].
+pub(crate) const WEIGHTS_14: [f64; 14] = [
+    0.01755973016587593,
+    0.040079043579880104,
+    0.06075928534395159,
+    0.07860158357909677,
+    0.09276919873896891,
+    0.1025992318606478,
+    0.1076319267315789,
+    0.1076319267315789,
+    0.1025992318606478,
+    0.09276919873896891,
+    0.07860158357909677,
+    0.06075928534395159,
+    0.040079043579880104,
+    0.01755973016587593,
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn rule_integrates_polynomials_of_degree_31_exactly() {
-        for k in 0..32 {
-            let q: f64 = NODES.iter().zip(WEIGHTS).map(|(x, w)| w * x.powi(k)).sum();
-            let exact = 1.0 / f64::from(k + 1);
-            assert!((q - exact).abs() < 1e-15, "degree {k}: {q} vs {exact}");
+    fn rules_integrate_polynomials_of_degree_2n_minus_1_exactly() {
+        for (nodes, weights) in [(&NODES[..], &WEIGHTS[..]), (&NODES_14[..], &WEIGHTS_14[..])] {
+            for k in 0..2 * nodes.len() as i32 {
+                let q: f64 = nodes.iter().zip(weights).map(|(x, w)| w * x.powi(k)).sum();
+                let exact = 1.0 / f64::from(k + 1);
+                assert!(
+                    (q - exact).abs() < 1e-15,
+                    "{} points, degree {k}: {q} vs {exact}",
+                    nodes.len()
+                );
+            }
         }
     }
 }

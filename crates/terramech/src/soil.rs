@@ -16,19 +16,24 @@ use crate::error::{Domain, ParamError, check};
 pub enum PressureSinkage {
     /// Bekker: sigma = (kc / b + kphi) zeta^n.
     Bekker {
-        /// Cohesive modulus kc \[N/m^(n+1)\], >= 0.
+        /// Cohesive modulus kc \[N/m^(n+1)\], in [0, 1e12].
         bekker_kc: f64,
-        /// Frictional modulus kphi \[N/m^(n+2)\], >= 0.
+        /// Frictional modulus kphi \[N/m^(n+2)\], in [0, 1e12].
         bekker_kphi: f64,
     },
     /// Reece: sigma = (k1 + k2 b) (zeta / b)^n, the paper's eq. (1).
     Reece {
-        /// Cohesive modulus k1 \[Pa\], >= 0.
+        /// Cohesive modulus k1 \[Pa\], in [0, 1e12].
         reece_k1: f64,
-        /// Frictional modulus k2 \[Pa/m\], >= 0.
+        /// Frictional modulus k2 \[Pa/m\], in [0, 1e12].
         reece_k2: f64,
     },
 }
+
+/// The largest modulus, cohesion, cone index, stiffness or damping a soil
+/// takes (in its own unit): a thousand times the hardest soils measured,
+/// and small enough that every force stays finite for every valid wheel.
+pub const MODULUS_MAX: f64 = 1e12;
 
 impl PressureSinkage {
     /// The factor k(b) of sigma = k(b) zeta^n \[N/m^(n+2)\] for a wheel of
@@ -51,12 +56,27 @@ impl PressureSinkage {
                 bekker_kc,
                 bekker_kphi,
             } => (
-                check("bekker_kc", bekker_kc, "N/m^(n+1)", Domain::NonNegative)?,
-                check("bekker_kphi", bekker_kphi, "N/m^(n+2)", Domain::NonNegative)?,
+                check(
+                    "bekker_kc",
+                    bekker_kc,
+                    "N/m^(n+1)",
+                    Domain::Closed(0.0, MODULUS_MAX),
+                )?,
+                check(
+                    "bekker_kphi",
+                    bekker_kphi,
+                    "N/m^(n+2)",
+                    Domain::Closed(0.0, MODULUS_MAX),
+                )?,
             ),
             PressureSinkage::Reece { reece_k1, reece_k2 } => (
-                check("reece_k1", reece_k1, "Pa", Domain::NonNegative)?,
-                check("reece_k2", reece_k2, "Pa/m", Domain::NonNegative)?,
+                check("reece_k1", reece_k1, "Pa", Domain::Closed(0.0, MODULUS_MAX))?,
+                check(
+                    "reece_k2",
+                    reece_k2,
+                    "Pa/m",
+                    Domain::Closed(0.0, MODULUS_MAX),
+                )?,
             ),
         };
         // Both moduli zero would be a soil without bearing capacity.
@@ -146,7 +166,7 @@ pub struct WongReeceParams {
     pub pressure: PressureSinkage,
     /// Sinkage exponent n \[-\], in (0, 5].
     pub n: f64,
-    /// Cohesion c \[Pa\], >= 0.
+    /// Cohesion c \[Pa\], in [0, 1e12].
     pub cohesion: f64,
     /// Internal friction angle phi \[rad\], in (0, pi/2).
     pub friction_angle: f64,
@@ -199,7 +219,12 @@ impl WongReeceSoil {
     pub fn new(params: WongReeceParams) -> Result<Self, ParamError> {
         params.pressure.validate()?;
         check("n", params.n, "", Domain::LeftOpen(0.0, 5.0))?;
-        check("cohesion", params.cohesion, "Pa", Domain::NonNegative)?;
+        check(
+            "cohesion",
+            params.cohesion,
+            "Pa",
+            Domain::Closed(0.0, MODULUS_MAX),
+        )?;
         check(
             "friction_angle",
             params.friction_angle,
@@ -255,18 +280,19 @@ impl From<WongReeceSoil> for WongReeceParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ConeIndexParams {
-    /// Cone index CI \[Pa\], > 0.
+    /// Cone index CI \[Pa\], in (0, 1e12].
     pub cone_index: f64,
-    /// Tyre section height h \[m\], > 0. Used only in the mobility number.
+    /// Tyre section height h \[m\], in (0, 100]. Used only in the mobility
+    /// number.
     pub section_height: f64,
     /// Tyre deflection delta \[m\], in [0, section_height). The paper gives
     /// no formula for it; 0 is a rigid wheel.
     #[cfg_attr(feature = "serde", serde(default))]
     pub deflection: f64,
-    /// Vertical soil stiffness k_z \[N/m\], > 0: the spring that carries the
+    /// Vertical soil stiffness k_z \[N/m\], in (0, 1e12]: the spring that carries the
     /// load in this model, which says nothing about the vertical itself.
     pub stiffness_kz: f64,
-    /// Vertical soil damping d_z \[N s/m\], >= 0.
+    /// Vertical soil damping d_z \[N s/m\], in [0, 1e12].
     #[cfg_attr(feature = "serde", serde(default))]
     pub damping_dz: f64,
 }
@@ -283,15 +309,19 @@ pub struct ConeIndexSoil {
 }
 
 impl ConeIndexSoil {
-    /// Validates `params`: cone_index, section_height and stiffness_kz
-    /// finite and > 0, deflection in [0, section_height), damping_dz >= 0.
+    /// Validates `params`: each in the range its field documents.
     pub fn new(params: ConeIndexParams) -> Result<Self, ParamError> {
-        check("cone_index", params.cone_index, "Pa", Domain::Positive)?;
+        check(
+            "cone_index",
+            params.cone_index,
+            "Pa",
+            Domain::LeftOpen(0.0, MODULUS_MAX),
+        )?;
         check(
             "section_height",
             params.section_height,
             "m",
-            Domain::Positive,
+            Domain::LeftOpen(0.0, 100.0),
         )?;
         check(
             "deflection",
@@ -299,12 +329,17 @@ impl ConeIndexSoil {
             "m",
             Domain::Closed(0.0, params.section_height * (1.0 - f64::EPSILON)),
         )?;
-        check("stiffness_kz", params.stiffness_kz, "N/m", Domain::Positive)?;
+        check(
+            "stiffness_kz",
+            params.stiffness_kz,
+            "N/m",
+            Domain::LeftOpen(0.0, MODULUS_MAX),
+        )?;
         check(
             "damping_dz",
             params.damping_dz,
             "N s/m",
-            Domain::NonNegative,
+            Domain::Closed(0.0, MODULUS_MAX),
         )?;
         Ok(Self { params })
     }

@@ -10,9 +10,16 @@ mod common;
 use common::Reference;
 use terramech::{Preset, Wheel, WongReeceParams, WongReeceSoil};
 
-fn as_array(soil: &WongReeceSoil, wheel: &Wheel, z: f64, slip: f64) -> [f64; 5] {
+fn as_array(soil: &WongReeceSoil, wheel: &Wheel, z: f64, slip: f64) -> [f64; 6] {
     let r = soil.resultants(wheel, z, slip);
-    [r.f_sigma_x, r.f_sigma_z, r.f_tau_x, r.f_tau_z, r.t_tau]
+    [
+        r.f_sigma_x,
+        r.f_sigma_z,
+        r.f_tau_x,
+        r.f_tau_z,
+        r.t_tau,
+        r.shear_strength,
+    ]
 }
 
 #[test]
@@ -39,7 +46,7 @@ fn within_1e4_of_adaptive_reference_over_the_valid_range() {
                         let z = z_fraction * r;
                         let (reference, l1) = Reference::new(&params, wheel, z, slip).resultants();
                         let got = as_array(&soil, wheel, z, slip);
-                        for q in 0..5 {
+                        for q in 0..6 {
                             let err = (got[q] - reference[q]).abs() / l1[q].max(1e-300);
                             if err > worst.0 {
                                 worst = (

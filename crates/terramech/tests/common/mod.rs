@@ -74,19 +74,21 @@ impl Reference {
         j.signum() * strength * (1.0 - (-j.abs() / self.big_k).exp())
     }
 
-    /// [F_sigma_x, F_sigma_z, F_tau_x, F_tau_z, T_tau] and the integrals of
-    /// the absolute integrands, the scale the relative error is taken on.
-    pub fn resultants(&self) -> ([f64; 5], [f64; 5]) {
+    /// [F_sigma_x, F_sigma_z, F_tau_x, F_tau_z, T_tau, shear strength] and
+    /// the integrals of the absolute integrands, the scale the relative
+    /// error is taken on.
+    pub fn resultants(&self) -> ([f64; 6], [f64; 6]) {
         let rb = self.r * self.b;
-        let scale = [rb, rb, rb, rb, rb * self.r];
-        let mut value = [0.0; 5];
-        let mut l1 = [0.0; 5];
-        let integrands: [&dyn Fn(f64) -> f64; 5] = [
+        let scale = [rb, rb, rb, rb, rb * self.r, rb];
+        let mut value = [0.0; 6];
+        let mut l1 = [0.0; 6];
+        let integrands: [&dyn Fn(f64) -> f64; 6] = [
             &|t| self.sigma(t) * t.sin(),
             &|t| self.sigma(t) * t.cos(),
             &|t| self.tau(t) * t.cos(),
             &|t| self.tau(t) * t.sin(),
             &|t| self.tau(t),
+            &|t| self.c + self.sigma(t) * self.tan_phi,
         ];
         for (q, f) in integrands.iter().enumerate() {
             for (a, b) in [(self.theta_r, self.theta_m), (self.theta_m, self.theta_f)] {

@@ -1,0 +1,238 @@
+//! Step cost of N demo rovers on the demo's heightfield, with the soil
+//! plugin against the same world with rigid wheel contacts; Rapier only.
+//!
+//! ```text
+//! cargo run --release --example rover_bench -- --rovers 1,10,100,1000 --steps 60
+//! ```
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, ValueEnum};
+use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy};
+use rapier3d::prelude::*;
+use terramech::{Model, Soil};
+use terramech_workspace::bevy_rover::{SoilRegion, assets_dir};
+use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::terrain::Heightmap;
+use terramech_workspace::world::SoilWorld;
+use terramech_workspace::{fail, parse_args};
+
+const PROGRAM: &str = "rover_bench";
+
+/// Lanes across the terrain (along y) and the spacing of the grid \[m\]:
+/// 1000 rovers fill 50 columns of 20 lanes, with room to drive for a few
+/// seconds before the columns close up or reach the terrain's end.
+const LANES: usize = 20;
+const LANE_SPACING: f32 = 3.8;
+const COLUMN_SPACING: f32 = 2.6;
+const FIRST_COLUMN_X: f32 = -76.0;
+
+/// The constant drive torque on every wheel \[N m\]: moderate, so that the
+/// rovers on rigid contacts stay on the terrain for the whole benchmark.
+const DRIVE_TORQUE: f32 = 25.0;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum SteppingArg {
+    /// The plugin's default.
+    Default,
+    /// Four Rapier steps of dt/4 per step.
+    SplitSteps,
+    /// One Rapier step with one solver substep.
+    SingleSubstep,
+    /// The caller's integration parameters.
+    Unchanged,
+}
+
+/// Microseconds per 60 Hz step of N rovers like the demo's (chassis on four
+/// driven wheels, firm and loose Wong-Reece soil on the demo's
+/// heightfield), with the soil plugin at its default settings and with
+/// rigid contacts (friction 0.8, Rapier's default integration parameters),
+/// stepped interleaved in one process.
+///
+/// Prints CSV to stdout: rovers, steps (timed steps per repeat),
+/// us_per_step_rigid, us_per_step_soil (medians over the repeats), ratio
+/// (soil / rigid). Stderr gets, per rover count, the plugin's own pre- and
+/// post-step time per wheel and step. Bad input exits with code 2 and a
+/// one-line message.
+#[derive(Debug, Parser)]
+#[command(name = PROGRAM)]
+struct Args {
+    /// Rover counts, comma-separated, each in [1, 1000].
+    #[arg(long, value_delimiter = ',', default_value = "1,10,100,1000")]
+    rovers: Vec<usize>,
+    /// Timed steps per repeat, >= 1.
+    #[arg(long, default_value_t = 60)]
+    steps: usize,
+    /// Repeats per rover count, alternating rigid and soil, >= 1.
+    #[arg(long, default_value_t = 5)]
+    repeats: usize,
+    /// Untimed steps before the first repeat, settling the rovers.
+    #[arg(long, default_value_t = 60)]
+    warmup: usize,
+    /// The plugin's stepping strategy.
+    #[arg(long, value_enum, default_value = "default")]
+    stepping: SteppingArg,
+    /// Regularize every regularizable row, as the demo's wheels do (one
+    /// more model evaluation per wheel and step, for the rows' full-slip
+    /// bounds).
+    #[arg(long)]
+    regularized: bool,
+}
+
+fn main() -> ExitCode {
+    let args: Args = match parse_args(PROGRAM) {
+        Ok(args) => args,
+        Err(code) => return code,
+    };
+    let max = LANES * 50;
+    if let Some(bad) = args.rovers.iter().find(|&&n| n == 0 || n > max) {
+        return fail(PROGRAM, format!("--rovers: {bad} is not in [1, {max}]"));
+    }
+    if args.steps == 0 || args.repeats == 0 {
+        return fail(PROGRAM, "--steps and --repeats must be at least 1");
+    }
+    let heightmap = match Heightmap::load(&assets_dir().join("terrain/heightmap.png")) {
+        Ok(h) => h,
+        Err(e) => return fail(PROGRAM, e),
+    };
+    let mut soils = Vec::new();
+    for region in [SoilRegion::Firm, SoilRegion::Loose] {
+        let path = assets_dir().join(region.asset_path());
+        match Soil::load(&path).map(|s| s.wong_reece) {
+            Ok(Some(soil)) => soils.push(Model::WongReece(soil)),
+            Ok(None) => return fail(PROGRAM, format!("{}: no Wong-Reece soil", path.display())),
+            Err(e) => return fail(PROGRAM, e),
+        }
+    }
+    let stepping = match args.stepping {
+        SteppingArg::Default => SteppingStrategy::default(),
+        SteppingArg::SplitSteps => SteppingStrategy::SplitSteps { steps: 4 },
+        SteppingArg::SingleSubstep => SteppingStrategy::SingleSubstep,
+        SteppingArg::Unchanged => SteppingStrategy::Unchanged,
+    };
+    let regularization = if args.regularized {
+        Regularization::ALL
+    } else {
+        Regularization::default()
+    };
+    eprintln!("{PROGRAM}: soil stepping {stepping:?}, {regularization:?}; one thread");
+    println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio");
+    for &count in &args.rovers {
+        let mut rigid = Fleet::new(&heightmap, count, None);
+        let mut soil = Fleet::new(&heightmap, count, Some((&soils, stepping, regularization)));
+        for _ in 0..args.warmup {
+            rigid.step();
+            soil.step();
+        }
+        let (mut t_rigid, mut t_soil, mut t_plugin) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..args.repeats {
+            t_rigid.push(rigid.time(args.steps).0);
+            let (total, plugin) = soil.time(args.steps);
+            t_soil.push(total);
+            t_plugin.push(plugin);
+        }
+        for fleet in [&rigid, &soil] {
+            if !fleet.finite() {
+                return fail(
+                    PROGRAM,
+                    format!("{count} rovers: a body left the finite range"),
+                );
+            }
+        }
+        let (r, s) = (median(&mut t_rigid), median(&mut t_soil));
+        println!("{count},{},{r:.1},{s:.1},{:.3}", args.steps, s / r);
+        eprintln!(
+            "{PROGRAM}: {count} rovers: plugin pre+post step {:.3} us per wheel, Rapier {:.1} us per rover",
+            median(&mut t_plugin) / (4 * count) as f64,
+            (s - median(&mut t_plugin)) / count as f64,
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+/// A world of rovers on the terrain.
+struct Fleet {
+    world: SoilWorld,
+    rovers: Vec<Rover>,
+}
+
+impl Fleet {
+    /// `count` rovers on `heightmap`, with soil wheels when `soil` gives the
+    /// firm and loose models and the stepping.
+    fn new(
+        heightmap: &Heightmap,
+        count: usize,
+        soil: Option<(&[Model], SteppingStrategy, Regularization)>,
+    ) -> Self {
+        let mut world = SoilWorld::new(1.0 / 60.0, soil.is_some());
+        let terrain = heightmap.insert_z_up(&mut world.colliders);
+        if let (Some(plugin), Some((models, stepping, _))) = (world.plugin.as_mut(), soil) {
+            plugin.settings.stepping = stepping;
+            for (collider, model) in terrain.into_iter().zip(models) {
+                plugin.soils.insert(collider, *model);
+            }
+        }
+        let spec = RoverSpec::default();
+        let rovers = (0..count)
+            .map(|k| {
+                let x = FIRST_COLUMN_X + (k / LANES) as f32 * COLUMN_SPACING;
+                let y = ((k % LANES) as f32 - (LANES - 1) as f32 / 2.0) * LANE_SPACING;
+                let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+                let ground = [(0.0, 0.0), (hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
+                    .into_iter()
+                    .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
+                    .fold(f32::MIN, f32::max);
+                let pose = Pose::from_translation(Vector::new(x, y, ground + 0.02));
+                let soil = world.plugin.as_mut().map(|plugin| SoilWheels {
+                    plugin,
+                    mode: ApplicationMode::Implicit,
+                    regularization: soil.map_or(Regularization::default(), |s| s.2),
+                });
+                Rover::spawn(
+                    &spec,
+                    pose,
+                    &mut world.bodies,
+                    &mut world.colliders,
+                    &mut world.impulse_joints,
+                    soil,
+                )
+            })
+            .collect();
+        Self { world, rovers }
+    }
+
+    fn step(&mut self) {
+        for rover in &self.rovers {
+            rover.drive(&mut self.world.bodies, [DRIVE_TORQUE; 4]);
+        }
+        self.world.step();
+    }
+
+    /// Microseconds per step over `steps` steps, in all and in the
+    /// plugin's pre- and post-steps.
+    fn time(&mut self, steps: usize) -> (f64, f64) {
+        let mut plugin = 0.0;
+        let start = Instant::now();
+        for _ in 0..steps {
+            self.step();
+            if let Some(t) = self.world.plugin.as_ref().map(|p| p.timings()) {
+                plugin += (t.pre_step + t.post_step).as_secs_f64();
+            }
+        }
+        let per_step = 1e6 / steps as f64;
+        (start.elapsed().as_secs_f64() * per_step, plugin * per_step)
+    }
+
+    fn finite(&self) -> bool {
+        self.world
+            .bodies
+            .iter()
+            .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())
+    }
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_unstable_by(f64::total_cmp);
+    values[values.len() / 2]
+}

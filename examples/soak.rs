@@ -1,0 +1,157 @@
+//! Drives the demo rover headless with random commands for a long time and
+//! prints the worst values seen.
+//!
+//! ```text
+//! cargo run --release --example soak -- --minutes 60
+//! ```
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use bevy::ecs::system::RunSystemOnce;
+use bevy::prelude::*;
+use clap::Parser;
+use terramech_workspace::bevy_rover::*;
+use terramech_workspace::{fail, parse_args};
+
+const PROGRAM: &str = "soak";
+const DT: f32 = 1.0 / 60.0;
+
+/// The rover is brought back to its start when it leaves this box (x, z)
+/// \[m\] of the 160 m x 80 m terrain or rolls over.
+const BOUNDS: Vec2 = Vec2::new(75.0, 36.0);
+
+/// A normal force this many times the rover's weight is a fault: no drive
+/// or landing of the demo comes near it.
+const NORMAL_LIMIT_WEIGHTS: f32 = 10.0;
+
+/// The demo rover driven headless (the demo's physics: 60 Hz, Wong-Reece
+/// soils, the plugin at 240 Hz) by random throttle and steering held for
+/// 2 to 8 s each, brought back to its start when it leaves the terrain or
+/// rolls over.
+///
+/// Prints one JSON line: simulated_s, steps, commands, respawns,
+/// distance_m, max_speed_mps, max_sinkage_m, max_slip, max_normal_n,
+/// clamped_wheel_steps, finite, wall_s. Exits 1 when a state went
+/// non-finite or a normal force passed 10 rover weights, 2 on bad flags.
+#[derive(Debug, Parser)]
+#[command(name = PROGRAM)]
+struct Args {
+    /// Simulated time [min], in (0, 600].
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    minutes: f32,
+    /// Seed of the random commands.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+/// xorshift64*: reproducible commands without a dependency.
+struct Random(u64);
+
+impl Random {
+    /// Uniform in [0, 1).
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    fn between(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args::<Args>(PROGRAM) {
+        Ok(args) => args,
+        Err(code) => return code,
+    };
+    if !(args.minutes > 0.0 && args.minutes <= 600.0) {
+        return fail(
+            PROGRAM,
+            format!(
+                "--minutes = {} is out of range: expected a value in (0, 600]",
+                args.minutes
+            ),
+        );
+    }
+    let heightmap = match Heightmap::load(&assets_dir().join("terrain/heightmap.png")) {
+        Ok(h) => h,
+        Err(e) => return fail(PROGRAM, e),
+    };
+    let start = Instant::now();
+    let Some(mut app) = headless_app(RoverSetup::default(), heightmap, DT) else {
+        eprintln!("{PROGRAM}: the soil assets did not load");
+        return ExitCode::from(1);
+    };
+    let mut random = Random(args.seed.max(1).wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    let steps = (args.minutes * 60.0 / DT).round() as u64;
+    let (mut commands, mut respawns, mut hold) = (0u64, 0u64, 0u64);
+    for _ in 0..steps {
+        if hold == 0 {
+            *app.world_mut().resource_mut::<Drive>() = Drive {
+                throttle: random.between(-1.0, 1.0),
+                steer: random.between(-1.0, 1.0),
+            };
+            hold = (random.between(2.0, 8.0) / DT) as u64;
+            commands += 1;
+        }
+        hold -= 1;
+        app.update();
+        let world = app.world_mut();
+        let transform = world
+            .query_filtered::<&Transform, With<RoverChassis>>()
+            .single(world)
+            .ok()
+            .copied();
+        let lost = transform.is_none_or(|t| {
+            let p = t.translation;
+            p.x.abs() > BOUNDS.x || p.z.abs() > BOUNDS.y || (t.rotation * Vec3::Y).y < 0.2
+        });
+        if lost {
+            respawns += 1;
+            let respawn = |mut commands: Commands,
+                           rover: Query<Entity, RoverBodies>,
+                           heightmap: Res<Heightmap>,
+                           setup: Res<RoverSetup>,
+                           mut lowering: ResMut<Lowering>| {
+                respawn_rover(
+                    &mut commands,
+                    rover.iter(),
+                    &heightmap,
+                    &setup,
+                    &mut lowering,
+                );
+            };
+            if world.run_system_once(respawn).is_err() {
+                eprintln!("{PROGRAM}: the rover could not be respawned");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    let m = *app.world().resource::<Metrics>();
+    let spec = terramech_workspace::rover::RoverSpec::default();
+    let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * GRAVITY;
+    let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
+    println!(
+        "{{\"simulated_s\":{},\"steps\":{},\"commands\":{commands},\"respawns\":{respawns},\
+         \"distance_m\":{},\"max_speed_mps\":{},\"max_sinkage_m\":{},\"max_slip\":{},\
+         \"max_normal_n\":{},\"clamped_wheel_steps\":{},\"finite\":{},\"wall_s\":{:.1}}}",
+        steps as f32 * DT,
+        m.steps,
+        m.distance,
+        m.max_speed,
+        m.max_sinkage,
+        m.max_slip,
+        m.max_normal,
+        m.clamped,
+        m.finite,
+        start.elapsed().as_secs_f32()
+    );
+    if sane {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,80 @@
+//! A whole 60 Hz step of one four-wheel rover on soil (the plugin's default
+//! settings) against the same world with rigid wheel contacts, and the
+//! plugin's pre- and post-step work for the rover's four wheels.
+
+#![allow(missing_docs)] // criterion_group! generates an undocumented function.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rapier_terramech::{ApplicationMode, Regularization};
+use rapier3d::prelude::*;
+use terramech::{Model, Preset};
+use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::world::SoilWorld;
+
+/// The rover on a soil box of the paper's Table 1 (or a rigid box), driven
+/// at a constant 60 N m per wheel and stepped for a second.
+fn world(soil: bool) -> (SoilWorld, Rover) {
+    let mut world = SoilWorld::new(1.0 / 60.0, soil);
+    let ground = world.colliders.insert(
+        ColliderBuilder::cuboid(1e4, 1e4, 1.0)
+            .translation(Vector::new(0.0, 0.0, -1.0))
+            .friction(0.8),
+    );
+    let wheels = world.plugin.as_mut().map(|plugin| {
+        plugin.soils.insert(
+            ground,
+            Model::WongReece(Preset::Table1.soil().wong_reece.unwrap()),
+        );
+        SoilWheels {
+            plugin,
+            mode: ApplicationMode::Implicit,
+            regularization: Regularization::default(),
+        }
+    });
+    let rover = Rover::spawn(
+        &RoverSpec::default(),
+        Pose::IDENTITY,
+        &mut world.bodies,
+        &mut world.colliders,
+        &mut world.impulse_joints,
+        wheels,
+    );
+    for _ in 0..60 {
+        rover.drive(&mut world.bodies, [60.0; 4]);
+        world.step();
+    }
+    (world, rover)
+}
+
+fn rover_step(c: &mut Criterion) {
+    for (name, soil) in [("rover_step_rigid", false), ("rover_step_soil", true)] {
+        let (mut world, rover) = world(soil);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                rover.drive(&mut world.bodies, [60.0; 4]);
+                world.step();
+            })
+        });
+    }
+    let (mut world, _) = world(true);
+    c.bench_function("rover_pre_and_post_step_four_wheels", |b| {
+        b.iter(|| {
+            let w = &mut world;
+            let plugin = w.plugin.as_mut().unwrap();
+            plugin.pre_step(
+                &w.params,
+                &mut w.bodies,
+                &w.colliders,
+                &w.narrow_phase,
+                &mut w.impulse_joints,
+            );
+            plugin.post_step(&w.params, &mut w.bodies, &w.impulse_joints);
+            black_box(&w.plugin);
+        })
+    });
+}
+
+criterion_group!(benches, rover_step);
+criterion_main!(benches);
