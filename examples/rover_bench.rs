@@ -13,7 +13,7 @@ use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
 use terramech_workspace::bevy_rover::{SoilRegion, assets_dir};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::{Rover, RoverSpec};
 use terramech_workspace::terrain::Heightmap;
 use terramech_workspace::world::SoilWorld;
 use terramech_workspace::{fail, parse_args};
@@ -165,6 +165,7 @@ impl Fleet {
         count: usize,
         soil: Option<(&[Model], SteppingStrategy, Regularization)>,
     ) -> Self {
+        let regularization = soil.map_or(Regularization::default(), |s| s.2);
         let mut world = SoilWorld::new(1.0 / 60.0, soil.is_some());
         let terrain = heightmap.insert_z_up(&mut world.colliders);
         if let (Some(plugin), Some((models, stepping, _))) = (world.plugin.as_mut(), soil) {
@@ -184,19 +185,7 @@ impl Fleet {
                     .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
                     .fold(f32::MIN, f32::max);
                 let pose = Pose::from_translation(Vector::new(x, y, ground + 0.02));
-                let soil = world.plugin.as_mut().map(|plugin| SoilWheels {
-                    plugin,
-                    mode: ApplicationMode::Implicit,
-                    regularization: soil.map_or(Regularization::default(), |s| s.2),
-                });
-                Rover::spawn(
-                    &spec,
-                    pose,
-                    &mut world.bodies,
-                    &mut world.colliders,
-                    &mut world.impulse_joints,
-                    soil,
-                )
+                Rover::spawn_in(&mut world, pose, ApplicationMode::Implicit, regularization)
             })
             .collect();
         Self { world, rovers }

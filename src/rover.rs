@@ -5,6 +5,8 @@
 use rapier_terramech::{ApplicationMode, Regularization, Terramech, WheelBuilder, WheelHandle};
 use rapier3d::prelude::*;
 
+use crate::world::SoilWorld;
+
 /// The rover's dimensions and masses (SI). The default carries about the
 /// paper's quarter-vehicle load, 116 kg, on each wheel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,6 +142,29 @@ impl Rover {
             wheels: wheels.try_into().ok(),
             wheel_colliders,
         }
+    }
+
+    /// [`Rover::spawn`] into `world`: with its plugin, the wheels are soil
+    /// wheels in `mode` with `regularization`; without, rigid cylinders.
+    pub fn spawn_in(
+        world: &mut SoilWorld,
+        pose: Pose,
+        mode: ApplicationMode,
+        regularization: Regularization,
+    ) -> Self {
+        let soil = world.plugin.as_mut().map(|plugin| SoilWheels {
+            plugin,
+            mode,
+            regularization,
+        });
+        Self::spawn(
+            &RoverSpec::default(),
+            pose,
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.impulse_joints,
+            soil,
+        )
     }
 
     /// Applies motor torques \[N m\] about each wheel's axle (front-left,

@@ -2,6 +2,7 @@
 
 use rapier_terramech::Terramech;
 use rapier3d::prelude::*;
+use terramech::Model;
 
 /// Rapier's sets and pipeline, and the plugin, stepped together.
 pub struct SoilWorld {
@@ -51,6 +52,22 @@ impl SoilWorld {
             ccd: CCDSolver::new(),
             plugin: soil.then(Terramech::new),
         }
+    }
+
+    /// A world stepped at `dt` on a 2 km square box whose top face is the
+    /// plane z = 0 turned by `tilt`, friction 0.8: soil of `model` through
+    /// the plugin, or a rigid box in a world without it. Returns the box.
+    pub fn on_soil_box(model: Option<Model>, dt: f32, tilt: Rotation) -> (Self, ColliderHandle) {
+        let mut world = Self::new(dt, model.is_some());
+        let ground = world.colliders.insert(
+            ColliderBuilder::cuboid(1000.0, 1000.0, 1.0)
+                .position(Pose::from_parts(tilt * Vector::new(0.0, 0.0, -1.0), tilt))
+                .friction(0.8),
+        );
+        if let (Some(plugin), Some(model)) = (world.plugin.as_mut(), model) {
+            plugin.soils.insert(ground, model);
+        }
+        (world, ground)
     }
 
     /// One step of `params.dt`.

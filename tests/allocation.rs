@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::Rover;
 use terramech_workspace::world::SoilWorld;
 
 struct Counting;
@@ -94,18 +94,7 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
     {
         for y in [10.0, -10.0] {
             let pose = Pose::from_translation(Vector::new(4.0 * k as f32, y, 0.0));
-            rovers.push(Rover::spawn(
-                &RoverSpec::default(),
-                pose,
-                &mut world.bodies,
-                &mut world.colliders,
-                &mut world.impulse_joints,
-                Some(SoilWheels {
-                    plugin: world.plugin.as_mut().unwrap(),
-                    mode,
-                    regularization,
-                }),
-            ));
+            rovers.push(Rover::spawn_in(&mut world, pose, mode, regularization));
         }
     }
     let handles: Vec<_> = world.bodies.iter().map(|(h, _)| h).collect();

@@ -11,7 +11,7 @@ use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
 use terramech_workspace::bevy_rover::{SoilRegion, assets_dir};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::Rover;
 use terramech_workspace::terrain::Heightmap;
 use terramech_workspace::world::SoilWorld;
 
@@ -53,21 +53,15 @@ fn trajectory_hash() -> u64 {
         .enumerate()
         .map(|(k, (x, y))| {
             let ground = heightmap.height_at_z_up(x, y) + 0.05;
-            Rover::spawn(
-                &RoverSpec::default(),
+            Rover::spawn_in(
+                &mut world,
                 Pose::from_translation(Vector::new(x, y, ground)),
-                &mut world.bodies,
-                &mut world.colliders,
-                &mut world.impulse_joints,
-                Some(SoilWheels {
-                    plugin: world.plugin.as_mut().unwrap(),
-                    mode: ApplicationMode::Implicit,
-                    regularization: if k == 0 {
-                        Regularization::ALL
-                    } else {
-                        Regularization::default()
-                    },
-                }),
+                ApplicationMode::Implicit,
+                if k == 0 {
+                    Regularization::ALL
+                } else {
+                    Regularization::default()
+                },
             )
         })
         .collect();

@@ -8,7 +8,7 @@ use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
 use terramech_workspace::rig::{INERTIA, MASS, RADIUS, Rig};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::Rover;
 use terramech_workspace::world::SoilWorld;
 
 fn model(index: usize) -> Model {
@@ -97,23 +97,12 @@ proptest! {
         yaw_rate in -1.0f32..1.0,
         regularized in any::<bool>(),
     ) {
-        let mut world = SoilWorld::new(1.0 / 60.0, true);
-        let ground = world.colliders.insert(
-            ColliderBuilder::cuboid(500.0, 500.0, 1.0).translation(Vector::new(0.0, 0.0, -1.0)),
-        );
-        let plugin = world.plugin.as_mut().unwrap();
-        plugin.soils.insert(ground, model(soil));
-        let rover = Rover::spawn(
-            &RoverSpec::default(),
+        let (mut world, _) = SoilWorld::on_soil_box(Some(model(soil)), 1.0 / 60.0, Rotation::IDENTITY);
+        let rover = Rover::spawn_in(
+            &mut world,
             Pose::IDENTITY,
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.impulse_joints,
-            Some(SoilWheels {
-                plugin,
-                mode: ApplicationMode::Implicit,
-                regularization: regularization(regularized),
-            }),
+            ApplicationMode::Implicit,
+            regularization(regularized),
         );
         for _ in 0..90 {
             world.step();

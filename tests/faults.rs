@@ -7,7 +7,7 @@ use rapier_terramech::{ApplicationMode, Component, Regularization, WheelBuilder}
 use rapier3d::prelude::*;
 use terramech::{Model, Preset, PressureSinkage, WongReeceParams, WongReeceSoil};
 use terramech_workspace::rig::{G, LOAD, MASS, RADIUS, Rig};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::{Rover, RoverSpec};
 use terramech_workspace::world::SoilWorld;
 
 /// Every body's state finite, every wheel's telemetry finite with its
@@ -55,27 +55,13 @@ fn rover_on(preset: Preset, pose: Pose, dt: f32) -> (SoilWorld, Rover) {
 
 /// [`rover_on`], with the soil collider.
 fn rover_on_ground(preset: Preset, pose: Pose, dt: f32) -> (SoilWorld, Rover, ColliderHandle) {
-    let mut world = SoilWorld::new(dt, true);
-    let ground = world.colliders.insert(
-        ColliderBuilder::cuboid(500.0, 50.0, 1.0)
-            .translation(Vector::new(0.0, 0.0, -1.0))
-            .friction(0.8),
-    );
-    let plugin = world.plugin.as_mut().unwrap();
-    plugin
-        .soils
-        .insert(ground, Model::WongReece(preset.soil().wong_reece.unwrap()));
-    let rover = Rover::spawn(
-        &RoverSpec::default(),
+    let model = Model::WongReece(preset.soil().wong_reece.unwrap());
+    let (mut world, ground) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
+    let rover = Rover::spawn_in(
+        &mut world,
         pose,
-        &mut world.bodies,
-        &mut world.colliders,
-        &mut world.impulse_joints,
-        Some(SoilWheels {
-            plugin,
-            mode: ApplicationMode::Implicit,
-            regularization: Regularization::ALL,
-        }),
+        ApplicationMode::Implicit,
+        Regularization::ALL,
     );
     (world, rover, ground)
 }

@@ -4,32 +4,19 @@
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::Rover;
 use terramech_workspace::world::SoilWorld;
 
 /// A rover on a soil box tilted by `roll` about the heading (x).
 fn rover_on(preset: Preset, roll: f32) -> (SoilWorld, Rover) {
-    let mut world = SoilWorld::new(1.0 / 60.0, true);
     let tilt = Rotation::from_axis_angle(Vector::X, roll);
-    let ground = world.colliders.insert(
-        ColliderBuilder::cuboid(100.0, 100.0, 1.0)
-            .position(Pose::from_parts(tilt * Vector::new(0.0, 0.0, -1.0), tilt)),
-    );
-    let plugin = world.plugin.as_mut().unwrap();
-    plugin
-        .soils
-        .insert(ground, Model::WongReece(preset.soil().wong_reece.unwrap()));
-    let rover = Rover::spawn(
-        &RoverSpec::default(),
+    let model = Model::WongReece(preset.soil().wong_reece.unwrap());
+    let (mut world, _) = SoilWorld::on_soil_box(Some(model), 1.0 / 60.0, tilt);
+    let rover = Rover::spawn_in(
+        &mut world,
         Pose::from_rotation(tilt),
-        &mut world.bodies,
-        &mut world.colliders,
-        &mut world.impulse_joints,
-        Some(SoilWheels {
-            plugin,
-            mode: ApplicationMode::Implicit,
-            regularization: Regularization::default(),
-        }),
+        ApplicationMode::Implicit,
+        Regularization::default(),
     );
     (world, rover)
 }

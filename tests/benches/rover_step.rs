@@ -10,36 +10,19 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use terramech_workspace::rover::{Rover, RoverSpec, SoilWheels};
+use terramech_workspace::rover::Rover;
 use terramech_workspace::world::SoilWorld;
 
 /// The rover on a soil box of the paper's Table 1 (or a rigid box), driven
 /// at a constant 60 N m per wheel and stepped for a second.
 fn world(soil: bool) -> (SoilWorld, Rover) {
-    let mut world = SoilWorld::new(1.0 / 60.0, soil);
-    let ground = world.colliders.insert(
-        ColliderBuilder::cuboid(1e4, 1e4, 1.0)
-            .translation(Vector::new(0.0, 0.0, -1.0))
-            .friction(0.8),
-    );
-    let wheels = world.plugin.as_mut().map(|plugin| {
-        plugin.soils.insert(
-            ground,
-            Model::WongReece(Preset::Table1.soil().wong_reece.unwrap()),
-        );
-        SoilWheels {
-            plugin,
-            mode: ApplicationMode::Implicit,
-            regularization: Regularization::default(),
-        }
-    });
-    let rover = Rover::spawn(
-        &RoverSpec::default(),
+    let model = soil.then(|| Model::WongReece(Preset::Table1.soil().wong_reece.unwrap()));
+    let (mut world, _) = SoilWorld::on_soil_box(model, 1.0 / 60.0, Rotation::IDENTITY);
+    let rover = Rover::spawn_in(
+        &mut world,
         Pose::IDENTITY,
-        &mut world.bodies,
-        &mut world.colliders,
-        &mut world.impulse_joints,
-        wheels,
+        ApplicationMode::Implicit,
+        Regularization::default(),
     );
     for _ in 0..60 {
         rover.drive(&mut world.bodies, [60.0; 4]);
