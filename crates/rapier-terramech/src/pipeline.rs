@@ -25,9 +25,10 @@ pub enum SteppingStrategy {
     /// Step Rapier `steps` times at dt / `steps` with one solver substep
     /// each, rebuilding the rows before each. The rest of the world is
     /// solved as with Rapier's default `steps` substeps; collision detection
-    /// runs `steps` times, so a step costs 1 to 2 times a rigid-contact
-    /// step (about 1 with a hundred rovers, `rover_bench`), and event
-    /// handlers see `steps` steps. The default, with 4: at 16 ms
+    /// runs `steps` times, so with 4 a step costs from about one rigid-contact
+    /// step (a fleet on a heightfield, whose wheel contacts are the costly
+    /// part of a rigid step, `rover_bench`) to 3.4 (one rover on a box,
+    /// the `rover_step` benchmark), and event handlers see `steps` steps. The default, with 4: at 16 ms
     /// it reproduces the paper's single-wheel claims (`tests/paper_section4.rs`),
     /// which one substep of 16 ms does not (the yield-only soil's bound
     /// lags a whole step and the wheel sinks deeper).
