@@ -191,7 +191,7 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
     let wheel = WheelBuilder::new(wheel_collider, RADIUS, 0.25)
         .build()
         .unwrap();
-    plugin
+    let wheel = plugin
         .wheels
         .insert(wheel, &mut world.colliders, &mut world.bodies);
     for _ in 0..240 {
@@ -216,15 +216,13 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
         w.linvel().x,
         t.linvel().x
     );
-    let normal = world
+    let normal = *world
         .plugin
         .as_ref()
         .unwrap()
         .wheels
-        .iter()
-        .next()
+        .get(wheel)
         .unwrap()
-        .1
         .telemetry();
     let applied = normal.component(Component::Normal).applied;
     assert!(

@@ -174,18 +174,15 @@ fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
     }
     assert!(slept, "the wheel never fell asleep");
     assert!(world.bodies[body].is_sleeping());
-    let (_, handle) = (
-        body,
-        world
-            .plugin
-            .as_ref()
-            .unwrap()
-            .wheels
-            .iter()
-            .next()
-            .unwrap()
-            .0,
-    );
+    let handle = world
+        .plugin
+        .as_ref()
+        .unwrap()
+        .wheels
+        .iter()
+        .next()
+        .unwrap()
+        .0;
     let asleep = *world
         .plugin
         .as_ref()

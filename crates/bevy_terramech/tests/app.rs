@@ -68,15 +68,20 @@ fn wheel(commands: &mut World, x: f32) -> Entity {
         .id()
 }
 
-#[test]
-fn wheel_sinks_into_soil_and_rests_rigidly_on_a_rock() {
-    let mut app = app();
-    let world = app.world_mut();
+/// A 10 m sand box whose top face is y = 0.
+fn spawn_sand(world: &mut World) {
     world.spawn((
         Collider::cuboid(5.0, 0.5, 5.0),
         Transform::from_xyz(0.0, -0.5, 0.0),
         SoilCollider::new(Preset::LeteSand.soil(), ModelKind::WongReece),
     ));
+}
+
+#[test]
+fn wheel_sinks_into_soil_and_rests_rigidly_on_a_rock() {
+    let mut app = app();
+    let world = app.world_mut();
+    spawn_sand(world);
     world.spawn((
         Collider::cuboid(1.0, 0.25, 1.0),
         Transform::from_xyz(10.0, 0.25, 0.0),
@@ -131,11 +136,7 @@ fn wheel_sinks_into_soil_and_rests_rigidly_on_a_rock() {
 fn removing_the_wheel_component_and_despawning_do_not_panic() {
     let mut app = app();
     let world = app.world_mut();
-    world.spawn((
-        Collider::cuboid(5.0, 0.5, 5.0),
-        Transform::from_xyz(0.0, -0.5, 0.0),
-        SoilCollider::new(Preset::LeteSand.soil(), ModelKind::WongReece),
-    ));
+    spawn_sand(world);
     let a = wheel(world, 0.0);
     let b = wheel(world, 2.0);
     for _ in 0..30 {

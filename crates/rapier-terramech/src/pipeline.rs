@@ -695,8 +695,9 @@ impl WheelState {
         let j_max = arc * (1.0 - slip.ratio) * tan_beta;
         let moving = f64::from(self.u_forward).abs().max(rim_speed.abs());
         let hold = (2.0 - moving / floor_speed).clamp(0.0, 1.0);
-        let lateral_force = capacity * mean_shear_fraction(j_max / shear_k);
-        let lateral_bound = capacity * mean_shear_fraction(j_max / shear_k).max(hold);
+        let sheared = mean_shear_fraction(j_max / shear_k);
+        let lateral_force = capacity * sheared;
+        let lateral_bound = capacity * sheared.max(hold);
         let lateral_desired = -(lateral_force * f64::from(self.u_lateral.signum())) as f32;
         let rows = [
             normal_row,
