@@ -9,8 +9,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
 use terramech::{Decomposition, Model, Preset, Soil, Support, Wheel};
-use terramech_workspace::plot::{Panel, Series, write_png};
-use terramech_workspace::{fail, parse_args};
+use testbed::plot::{Panel, Series, write_png};
+use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "drawbar_curve";
 

@@ -23,9 +23,9 @@ use bevy_terramech::{
 };
 use clap::Parser;
 use rapier_terramech::ApplicationMode;
+use rover_demo::*;
 use terramech::Decomposition;
-use terramech_workspace::bevy_rover::*;
-use terramech_workspace::{fail, parse_args};
+use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "rover";
 const DT: f32 = 1.0 / 60.0;
@@ -36,7 +36,7 @@ const DT: f32 = 1.0 / 60.0;
 /// onto loose sand, climb the ramp, turn) at a fixed 60 Hz step without a
 /// window and prints one JSON line: distance_m, max_sinkage_m, mean_slip,
 /// finite, upright, steps. It exits 1 when the run went non-finite or the
-/// rover rolled over, 2 on bad flags.
+/// rover rolled over, 2 on bad flags or, for the window, without a display.
 #[derive(Debug, Parser)]
 #[command(name = PROGRAM)]
 struct Args {
@@ -80,6 +80,13 @@ fn main() -> ExitCode {
     };
     if args.headless {
         headless(heightmap, args.seconds)
+    } else if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        // Bevy is built for X11 only (Wayland needs system headers): without
+        // DISPLAY, winit would panic when the window opens.
+        fail(
+            PROGRAM,
+            "no display (DISPLAY is not set): run with --headless for the scripted course, or under xvfb-run -a to render",
+        )
     } else {
         interactive(heightmap, args.screenshot, args.frames)
     }
@@ -168,7 +175,7 @@ fn interactive(heightmap: Heightmap, screenshot: Option<PathBuf>, frames: u32) -
     }))
     .add_plugins(TerramechDebugPlugin::default())
     .insert_resource(RoverSetup::default())
-    .insert_resource(heightmap)
+    .insert_resource(Terrain(heightmap))
     .insert_resource(Orbit {
         yaw: -2.4,
         pitch: 0.35,
@@ -206,7 +213,7 @@ fn spawn_scene(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    heightmap: Res<Heightmap>,
+    heightmap: Res<Terrain>,
     asset_server: Res<AssetServer>,
     setup: Res<RoverSetup>,
 ) {
@@ -266,7 +273,7 @@ fn attach_rover_meshes(
     chassis: Query<Entity, Added<RoverChassis>>,
     wheels: Query<(Entity, &SoilWheel), Added<SoilWheel>>,
 ) {
-    let spec = terramech_workspace::rover::RoverSpec::default();
+    let spec = testbed::rover::RoverSpec::default();
     for entity in &chassis {
         let h = spec.chassis_half_extents;
         commands.entity(entity).insert((
@@ -318,7 +325,7 @@ fn switch_keys(
     keys: Res<ButtonInput<KeyCode>>,
     mut commands: Commands,
     mut setup: ResMut<RoverSetup>,
-    heightmap: Res<Heightmap>,
+    heightmap: Res<Terrain>,
     mut soils: Query<&mut SoilCollider>,
     mut wheels: Query<&mut SoilWheel>,
     rover: Query<Entity, RoverBodies>,

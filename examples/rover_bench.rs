@@ -9,14 +9,14 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
-use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy};
+use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy, TerramechSettings};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
-use terramech_workspace::bevy_rover::{SoilRegion, assets_dir};
-use terramech_workspace::rover::{Rover, RoverSpec};
-use terramech_workspace::terrain::Heightmap;
-use terramech_workspace::world::SoilWorld;
-use terramech_workspace::{fail, parse_args};
+use testbed::rover::{Rover, RoverSpec};
+use testbed::terrain::Heightmap;
+use testbed::terrain::{SoilRegion, assets_dir};
+use testbed::world::SoilWorld;
+use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "rover_bench";
 
@@ -167,9 +167,14 @@ impl Fleet {
     ) -> Self {
         let regularization = soil.map_or(Regularization::default(), |s| s.2);
         let mut world = SoilWorld::new(1.0 / 60.0, soil.is_some());
-        let terrain = heightmap.insert_z_up(&mut world.colliders);
+        let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
         if let (Some(plugin), Some((models, stepping, _))) = (world.plugin.as_mut(), soil) {
-            plugin.settings.stepping = stepping;
+            plugin
+                .set_settings(TerramechSettings {
+                    stepping,
+                    ..plugin.settings()
+                })
+                .expect("the benchmark's strategies are valid");
             for (collider, model) in terrain.into_iter().zip(models) {
                 plugin.soils.insert(collider, *model);
             }
@@ -193,7 +198,7 @@ impl Fleet {
 
     fn step(&mut self) {
         for rover in &self.rovers {
-            rover.drive(&mut self.world.bodies, [DRIVE_TORQUE; 4]);
+            rover.drive(&mut self.world.physics.bodies, [DRIVE_TORQUE; 4]);
         }
         self.world.step();
     }
@@ -215,6 +220,7 @@ impl Fleet {
 
     fn finite(&self) -> bool {
         self.world
+            .physics
             .bodies
             .iter()
             .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())

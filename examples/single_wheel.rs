@@ -14,9 +14,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
 use rapier_terramech::ApplicationMode;
-use terramech_workspace::plot::{Panel, Series, write_png};
-use terramech_workspace::single_wheel::{Case, ModelChoice, Run, STABLE_VZ_SWING, Scenario, run};
-use terramech_workspace::{fail, parse_args};
+use testbed::plot::{Panel, Series, write_png};
+use testbed::single_wheel::{Case, ModelChoice, Run, STABLE_VZ_SWING, Scenario, run};
+use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "single_wheel";
 
@@ -223,7 +223,7 @@ fn write_csv(path: &Path, run: &Run) -> Result<(), String> {
 }
 
 /// How a figure panel reads a sample.
-type Get = fn(&terramech_workspace::single_wheel::Sample) -> f32;
+type Get = fn(&testbed::single_wheel::Sample) -> f32;
 
 /// Every case of one figure.
 struct Figure {

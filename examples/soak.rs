@@ -11,8 +11,8 @@ use std::time::Instant;
 use bevy::ecs::system::RunSystemOnce;
 use bevy::prelude::*;
 use clap::Parser;
-use terramech_workspace::bevy_rover::*;
-use terramech_workspace::{fail, parse_args};
+use rover_demo::*;
+use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "soak";
 const DT: f32 = 1.0 / 60.0;
@@ -113,7 +113,7 @@ fn main() -> ExitCode {
             respawns += 1;
             let respawn = |mut commands: Commands,
                            rover: Query<Entity, RoverBodies>,
-                           heightmap: Res<Heightmap>,
+                           heightmap: Res<Terrain>,
                            setup: Res<RoverSetup>,
                            mut lowering: ResMut<Lowering>| {
                 respawn_rover(
@@ -131,7 +131,7 @@ fn main() -> ExitCode {
         }
     }
     let m = *app.world().resource::<Metrics>();
-    let spec = terramech_workspace::rover::RoverSpec::default();
+    let spec = testbed::rover::RoverSpec::default();
     let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * GRAVITY;
     let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
     println!(

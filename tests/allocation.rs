@@ -14,8 +14,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
-use terramech_workspace::rover::Rover;
-use terramech_workspace::world::SoilWorld;
+use testbed::rover::Rover;
+use testbed::world::SoilWorld;
 
 struct Counting;
 
@@ -74,7 +74,7 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
             ),
         ),
     ] {
-        let ground = world.colliders.insert(
+        let ground = world.physics.colliders.insert(
             ColliderBuilder::cuboid(100.0, 10.0, 1.0).translation(Vector::new(0.0, y, -1.0)),
         );
         plugin.soils.insert(ground, model);
@@ -97,7 +97,7 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
             rovers.push(Rover::spawn_in(&mut world, pose, mode, regularization));
         }
     }
-    let handles: Vec<_> = world.bodies.iter().map(|(h, _)| h).collect();
+    let handles: Vec<_> = world.physics.bodies.iter().map(|(h, _)| h).collect();
     let touch = |bodies: &mut RigidBodySet| {
         for &h in &handles {
             bodies.get_mut(h);
@@ -108,42 +108,25 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
         // Drive, then brake: every row and the braking quadrature get used.
         let torque = if step < 150 { 120.0 } else { -60.0 };
         for rover in &rovers {
-            rover.drive(&mut world.bodies, [torque; 4]);
+            rover.drive(&mut world.physics.bodies, [torque; 4]);
         }
-        let SoilWorld {
-            pipeline,
-            params,
-            gravity,
-            islands,
-            broad_phase,
-            narrow_phase,
-            bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints,
-            ccd,
-            plugin,
-        } = &mut world;
+        let SoilWorld { physics, plugin } = &mut world;
         let plugin = plugin.as_mut().unwrap();
+        let params = physics.integration_parameters;
         ALLOCATIONS.store(0, Ordering::Relaxed);
-        touch(bodies);
-        counted(|| plugin.pre_step(params, bodies, colliders, narrow_phase, impulse_joints));
-        pipeline.step(
-            *gravity,
-            params,
-            islands,
-            broad_phase,
-            narrow_phase,
-            bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints,
-            ccd,
-            &plugin.hooks(&()),
-            &(),
-        );
-        touch(bodies);
-        counted(|| plugin.post_step(params, bodies, impulse_joints));
+        touch(&mut physics.bodies);
+        counted(|| {
+            plugin.pre_step(
+                &params,
+                &mut physics.bodies,
+                &physics.colliders,
+                &physics.narrow_phase,
+                &mut physics.impulse_joints,
+            )
+        });
+        physics.step_with_events(&plugin.hooks(&()), &());
+        touch(&mut physics.bodies);
+        counted(|| plugin.post_step(&params, &mut physics.bodies, &physics.impulse_joints));
         allocations.push(ALLOCATIONS.load(Ordering::Relaxed));
         let in_contact = plugin
             .wheels

@@ -10,15 +10,17 @@
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
-use terramech_workspace::bevy_rover::{SoilRegion, assets_dir};
-use terramech_workspace::rover::Rover;
-use terramech_workspace::terrain::Heightmap;
-use terramech_workspace::world::SoilWorld;
+use testbed::rover::Rover;
+use testbed::terrain::Heightmap;
+use testbed::terrain::{SoilRegion, assets_dir};
+use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
 /// run `cargo test --release --test determinism` and put the hash it
-/// prints here.
-const GOLDEN: u64 = 0x15f7_de69_6411_76ba;
+/// prints here. Last changed when the lateral telemetry took the sign of
+/// its normal x heading convention (the bodies' states are those of the
+/// previous hash, 0x15f7_de69_6411_76ba, bit for bit).
+const GOLDEN: u64 = 0x8b9d_7d5e_9096_3d3a;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);
@@ -36,7 +38,7 @@ impl Fnv {
 fn trajectory_hash() -> u64 {
     let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
     let mut world = SoilWorld::new(1.0 / 60.0, true);
-    let terrain = heightmap.insert_z_up(&mut world.colliders);
+    let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
     let plugin = world.plugin.as_mut().unwrap();
     for (collider, region) in terrain
         .into_iter()
@@ -74,10 +76,10 @@ fn trajectory_hash() -> u64 {
             _ => [-60.0; 4],
         };
         for rover in &rovers {
-            rover.drive(&mut world.bodies, torques);
+            rover.drive(&mut world.physics.bodies, torques);
         }
         world.step();
-        for (_, body) in world.bodies.iter() {
+        for (_, body) in world.physics.bodies.iter() {
             let (p, q, v, w) = (
                 body.translation(),
                 body.rotation(),

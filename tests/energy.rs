@@ -7,9 +7,9 @@ use proptest::prelude::*;
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
-use terramech_workspace::rig::{INERTIA, MASS, RADIUS, Rig};
-use terramech_workspace::rover::Rover;
-use terramech_workspace::world::SoilWorld;
+use testbed::rig::{INERTIA, MASS, RADIUS, Rig};
+use testbed::rover::Rover;
+use testbed::world::SoilWorld;
 
 fn model(index: usize) -> Model {
     const WONG_REECE: [Preset; 5] = [
@@ -42,6 +42,7 @@ fn regularization(on: bool) -> Regularization {
 
 fn kinetic_energy(world: &SoilWorld) -> f32 {
     world
+        .physics
         .bodies
         .iter()
         .filter(|(_, b)| b.is_dynamic())
@@ -63,18 +64,18 @@ proptest! {
         let dt = if fast { 1.0 / 240.0 } else { 1.0 / 60.0 };
         let model = model(soil);
         let z0 = model
-            .sinkage_for_load(&terramech::Wheel::paper(), terramech_workspace::rig::LOAD, 0.0)
+            .sinkage_for_load(&terramech::Wheel::paper(), testbed::rig::LOAD, 0.0)
             .unwrap_or(0.01) as f32;
         let mut rig = Rig::new(model, |w| w.regularization(regularization(regularized)), dt, RADIUS - z0);
         for _ in 0..(1.0 / dt) as usize {
             rig.step();
         }
-        let body = &mut rig.world.bodies[rig.body];
+        let body = &mut rig.world.physics.bodies[rig.body];
         body.set_linvel(Vector::new(vx, 0.0, 0.0), true);
         body.set_angvel(Vector::new(0.0, omega, 0.0), true);
         let energy = |rig: &Rig| {
             0.5 * MASS * rig.vx().powi(2)
-                + 0.5 * MASS * rig.world.bodies[rig.body].linvel().z.powi(2)
+                + 0.5 * MASS * rig.world.physics.bodies[rig.body].linvel().z.powi(2)
                 + 0.5 * INERTIA * rig.omega().powi(2)
         };
         let start = energy(&rig);
@@ -107,9 +108,9 @@ proptest! {
         for _ in 0..90 {
             world.step();
         }
-        let centre = world.bodies[rover.chassis].translation();
+        let centre = world.physics.bodies[rover.chassis].translation();
         for body in std::iter::once(rover.chassis).chain(rover.wheel_bodies) {
-            let b = &mut world.bodies[body];
+            let b = &mut world.physics.bodies[body];
             let r = b.translation() - centre;
             let omega = Vector::new(0.0, 0.0, yaw_rate);
             b.set_linvel(Vector::new(vx, vy, 0.0) + omega.cross(r), true);

@@ -3,17 +3,17 @@
 //! the weight. (Wheels, soils and bodies removed mid-run, and an airborne
 //! wheel, are in `pipeline.rs`.)
 
-use rapier_terramech::{ApplicationMode, Component, Regularization, WheelBuilder};
+use rapier_terramech::{ApplicationMode, ReactionComponent, Regularization, WheelBuilder};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset, PressureSinkage, WongReeceParams, WongReeceSoil};
-use terramech_workspace::rig::{G, LOAD, MASS, RADIUS, Rig};
-use terramech_workspace::rover::{Rover, RoverSpec};
-use terramech_workspace::world::SoilWorld;
+use testbed::rig::{G, LOAD, MASS, RADIUS, Rig};
+use testbed::rover::{Rover, RoverSpec};
+use testbed::world::SoilWorld;
 
 /// Every body's state finite, every wheel's telemetry finite with its
 /// applied forces inside its bounds.
 fn assert_sane(world: &SoilWorld, what: &str) {
-    for (handle, body) in world.bodies.iter() {
+    for (handle, body) in world.physics.bodies.iter() {
         let q = body.rotation();
         let finite = body.translation().is_finite()
             && [q.x, q.y, q.z, q.w].iter().all(|v| v.is_finite())
@@ -68,7 +68,7 @@ fn rover_on_ground(preset: Preset, pose: Pose, dt: f32) -> (SoilWorld, Rover, Co
 
 fn run(world: &mut SoilWorld, rover: &Rover, torque: f32, steps: usize, what: &str) {
     for _ in 0..steps {
-        rover.drive(&mut world.bodies, [torque; 4]);
+        rover.drive(&mut world.physics.bodies, [torque; 4]);
         world.step();
         assert_sane(world, what);
     }
@@ -86,7 +86,7 @@ fn total_normal(world: &SoilWorld) -> f32 {
         .unwrap()
         .wheels
         .iter()
-        .map(|(_, w)| w.telemetry().component(Component::Normal).applied)
+        .map(|(_, w)| w.telemetry().component(ReactionComponent::Normal).applied)
         .sum()
 }
 
@@ -98,7 +98,7 @@ fn rover_upside_down_comes_to_rest() {
     );
     let (mut world, rover) = rover_on(Preset::DrySand, flipped, 1.0 / 60.0);
     run(&mut world, &rover, 50.0, 240, "upside down");
-    let chassis = &world.bodies[rover.chassis];
+    let chassis = &world.physics.bodies[rover.chassis];
     assert!(chassis.linvel().length() < 0.05, "{:?}", chassis.linvel());
     let up = chassis.rotation() * Vector::Z;
     assert!(up.z < -0.9, "the rover righted itself: up {up:?}");
@@ -109,7 +109,7 @@ fn wheel_buried_to_the_axle_and_deeper_is_clamped_and_reported() {
     for depth in [1.01 * RADIUS, 1.5 * RADIUS, 2.5 * RADIUS] {
         // The centre `depth - r` below the surface: sinkage `depth`.
         let mut rig = Rig::new(
-            terramech_workspace::rig::wong_reece(),
+            testbed::rig::wong_reece(),
             |w| w,
             1.0 / 60.0,
             RADIUS - depth,
@@ -123,7 +123,7 @@ fn wheel_buried_to_the_axle_and_deeper_is_clamped_and_reported() {
         if depth <= 2.0 * RADIUS {
             assert!(t.in_contact && t.clamped, "depth {depth}: {t:?}");
             // The model is held at the axle: the desired normal is F_n(r).
-            let at_axle = terramech_workspace::rig::wong_reece()
+            let at_axle = testbed::rig::wong_reece()
                 .point(
                     &terramech::Wheel::paper(),
                     terramech::Support::Sinkage(f64::from(RADIUS)),
@@ -131,14 +131,14 @@ fn wheel_buried_to_the_axle_and_deeper_is_clamped_and_reported() {
                 )
                 .unwrap()
                 .fz as f32;
-            let desired = t.component(Component::Normal).desired;
+            let desired = t.component(ReactionComponent::Normal).desired;
             assert!(
                 (desired - at_axle).abs() <= 1e-3 * at_axle,
                 "depth {depth}: desired normal {desired} vs F_n(r) {at_axle}"
             );
             // Yield-only soil: the buried wheel neither sinks further nor
             // pops out.
-            let vz = rig.world.bodies[rig.body].linvel().z;
+            let vz = rig.world.physics.bodies[rig.body].linvel().z;
             assert!(vz.abs() < 0.01, "depth {depth}: v_z {vz}");
         } else {
             // Out of reach of the search (the centre more than r below the
@@ -151,7 +151,7 @@ fn wheel_buried_to_the_axle_and_deeper_is_clamped_and_reported() {
 #[test]
 fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
     let mut world = SoilWorld::new(1.0 / 60.0, true);
-    world.colliders.insert(
+    world.physics.colliders.insert(
         ColliderBuilder::cuboid(500.0, 50.0, 0.5)
             .translation(Vector::new(0.0, 0.0, -0.5))
             .friction(0.0),
@@ -159,16 +159,17 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
     // The trailer: a 200 kg box on a frictionless floor, pulled along +x,
     // its top (z = 0.4) filled with sand.
     let trailer = world
+        .physics
         .bodies
         .insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, 0.2)));
-    let bed = world.colliders.insert_with_parent(
+    let bed = world.physics.colliders.insert_with_parent(
         ColliderBuilder::cuboid(2.0, 1.0, 0.2)
             .mass(200.0)
             .friction(0.0),
         trailer,
-        &mut world.bodies,
+        &mut world.physics.bodies,
     );
-    let wheel_body = world.bodies.insert(
+    let wheel_body = world.physics.bodies.insert(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(0.0, 0.0, 0.4 + RADIUS - 0.01))
             .enabled_rotations(false, true, false)
@@ -178,10 +179,10 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
                 Vector::new(1.0, 0.6245, 1.0),
             )),
     );
-    let wheel_collider = world.colliders.insert_with_parent(
+    let wheel_collider = world.physics.colliders.insert_with_parent(
         ColliderBuilder::ball(RADIUS).density(0.0),
         wheel_body,
-        &mut world.bodies,
+        &mut world.physics.bodies,
     );
     let plugin = world.plugin.as_mut().unwrap();
     plugin.soils.insert(
@@ -191,17 +192,22 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
     let wheel = WheelBuilder::new(wheel_collider, RADIUS, 0.25)
         .build()
         .unwrap();
-    let wheel = plugin
-        .wheels
-        .insert(wheel, &mut world.colliders, &mut world.bodies);
+    let wheel = plugin.wheels.insert(
+        wheel,
+        &mut world.physics.colliders,
+        &mut world.physics.bodies,
+    );
     for _ in 0..240 {
-        let t = &mut world.bodies[trailer];
+        let t = &mut world.physics.bodies[trailer];
         t.reset_forces(true);
         t.add_force(Vector::new(600.0, 0.0, 0.0), true);
         world.step();
         assert_sane(&world, "trailer");
     }
-    let (t, w) = (&world.bodies[trailer], &world.bodies[wheel_body]);
+    let (t, w) = (
+        &world.physics.bodies[trailer],
+        &world.physics.bodies[wheel_body],
+    );
     // Carried along: the wheel keeps the trailer's speed (600 N over
     // 316 kg for 4 s, 7.6 m/s) and its place on the bed.
     let expected = 600.0 / (200.0 + MASS) * 4.0;
@@ -224,7 +230,7 @@ fn wheel_rides_a_sand_filled_trailer_and_loads_it_with_its_weight() {
         .get(wheel)
         .unwrap()
         .telemetry();
-    let applied = normal.component(Component::Normal).applied;
+    let applied = normal.component(ReactionComponent::Normal).applied;
     assert!(
         (applied - LOAD as f32).abs() < 0.02 * LOAD as f32,
         "normal {applied} vs the wheel's weight {LOAD}"
@@ -236,15 +242,15 @@ fn rover_at_50_m_per_s_slows_down_without_blowing_up() {
     let (mut world, rover) = rover_on(Preset::DrySand, Pose::IDENTITY, 1.0 / 60.0);
     run(&mut world, &rover, 0.0, 60, "settling");
     for body in std::iter::once(rover.chassis).chain(rover.wheel_bodies) {
-        world.bodies[body].set_linvel(Vector::new(50.0, 0.0, 0.0), true);
+        world.physics.bodies[body].set_linvel(Vector::new(50.0, 0.0, 0.0), true);
     }
     for wheel in rover.wheel_bodies {
-        world.bodies[wheel].set_angvel(Vector::new(0.0, 50.0 / RADIUS, 0.0), true);
+        world.physics.bodies[wheel].set_angvel(Vector::new(0.0, 50.0 / RADIUS, 0.0), true);
     }
     let mut previous = 50.0;
     for _ in 0..300 {
         run(&mut world, &rover, 0.0, 1, "50 m/s");
-        let v = world.bodies[rover.chassis].linvel().length();
+        let v = world.physics.bodies[rover.chassis].linvel().length();
         assert!(v <= previous + 0.05, "sped up from {previous} to {v} m/s");
         previous = previous.min(v);
     }
@@ -272,7 +278,7 @@ fn rover_sinks_to_its_belly_in_snow() {
     // sinks until its belly (5 cm below the axles) rests on the snow.
     let (mut world, rover) = rover_on(Preset::Snow, Pose::IDENTITY, 1.0 / 60.0);
     run(&mut world, &rover, 0.0, 240, "snow");
-    let chassis = &world.bodies[rover.chassis];
+    let chassis = &world.physics.bodies[rover.chassis];
     assert!(chassis.linvel().length() < 0.05, "{:?}", chassis.linvel());
     let plugin = world.plugin.as_ref().unwrap();
     for (_, wheel) in plugin.wheels.iter() {
@@ -301,11 +307,11 @@ fn nearly_rigid_soil_carries_the_rover_at_almost_no_sinkage() {
         .insert(ground, Model::WongReece(hard));
     // The soil's bound is meganewtons: the normal row must not launch the
     // rover.
-    let start = world.bodies[rover.chassis].translation().z;
+    let start = world.physics.bodies[rover.chassis].translation().z;
     let mut highest = start;
     for _ in 0..240 {
         run(&mut world, &rover, 0.0, 1, "hard soil");
-        highest = highest.max(world.bodies[rover.chassis].translation().z);
+        highest = highest.max(world.physics.bodies[rover.chassis].translation().z);
     }
     assert!(
         highest < start + 0.005,
@@ -336,7 +342,7 @@ fn zero_and_huge_torques_keep_the_rover_finite() {
             assert!((-1.0..=1.0).contains(&slip), "torque {torque}: slip {slip}");
         }
         if torque == 0.0 {
-            let v = world.bodies[rover.chassis].linvel().length();
+            let v = world.physics.bodies[rover.chassis].linvel().length();
             assert!(v < 0.01, "an undriven rover moves at {v} m/s");
         }
     }

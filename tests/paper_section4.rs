@@ -4,7 +4,7 @@
 use rapier_terramech::{ApplicationMode, Regularization};
 use terramech::steady::{Actuation, single_wheel_steady_state};
 use terramech::{Decomposition, Model, Support, Wheel};
-use terramech_workspace::rig::*;
+use testbed::rig::*;
 
 /// Runs the section 4.2 rig: eq. (19) actuation with `t_max`, pull `pull`,
 /// from rest at the static sinkage, for `seconds`.
@@ -50,43 +50,82 @@ fn assert_steady(rig: &Rig, model: &Model, support: Support, t_max: f64, pull: f
     }
 }
 
-#[test]
-fn cone_index_runs_reach_the_predicted_steady_state() {
-    let cases = [
-        (Decomposition::ForceEquivalent, 250.0, 250.0),
-        (Decomposition::TorqueEquivalent, 150.0, 150.0),
-    ];
-    for (decomposition, t_max, pull) in cases {
-        for dt in [0.001, 0.016] {
-            for regularized in [false, true] {
-                let model = cone_index(decomposition);
-                let rig = run_42(model, t_max, pull, dt, regularized, 20.0);
-                let what = format!("{decomposition:?} dt {dt} regularized {regularized}");
-                assert_steady(
-                    &rig,
-                    &model,
-                    Support::Load(LOAD),
-                    f64::from(t_max),
-                    f64::from(pull),
-                    &what,
-                );
+fn cone_index_steady(
+    decomposition: Decomposition,
+    t_max: f32,
+    pull: f32,
+    dt: f32,
+    regularized: bool,
+) {
+    let model = cone_index(decomposition);
+    let rig = run_42(model, t_max, pull, dt, regularized, 20.0);
+    let what = format!("{decomposition:?} dt {dt} regularized {regularized}");
+    assert_steady(
+        &rig,
+        &model,
+        Support::Load(LOAD),
+        f64::from(t_max),
+        f64::from(pull),
+        &what,
+    );
+}
+
+/// Fig. 5's runs: force-equivalent, 250 N m / 250 N.
+const FORCE_EQ: (Decomposition, f32, f32) = (Decomposition::ForceEquivalent, 250.0, 250.0);
+/// Fig. 6's runs: torque-equivalent, 150 N m / 150 N.
+const TORQUE_EQ: (Decomposition, f32, f32) = (Decomposition::TorqueEquivalent, 150.0, 150.0);
+
+/// One test per steady run, so that one failure does not hide the others.
+macro_rules! cone_index_steady_tests {
+    ($($name:ident: $case:expr, $dt:expr, $regularized:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                let (decomposition, t_max, pull) = $case;
+                cone_index_steady(decomposition, t_max, pull, $dt, $regularized);
             }
-        }
-    }
+        )*
+    };
+}
+
+cone_index_steady_tests! {
+    force_equivalent_1ms_reaches_the_predicted_steady_state: FORCE_EQ, 0.001, false;
+    force_equivalent_1ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, 0.001, true;
+    force_equivalent_16ms_reaches_the_predicted_steady_state: FORCE_EQ, 0.016, false;
+    force_equivalent_16ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, 0.016, true;
+    torque_equivalent_1ms_reaches_the_predicted_steady_state: TORQUE_EQ, 0.001, false;
+    torque_equivalent_1ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, 0.001, true;
+    torque_equivalent_16ms_reaches_the_predicted_steady_state: TORQUE_EQ, 0.016, false;
+    torque_equivalent_16ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, 0.016, true;
+}
+
+fn wong_reece_steady(dt: f32, regularized: bool) {
+    let model = wong_reece();
+    // The wheel spins up for about a minute before eq. (19) holds it.
+    let rig = run_42(model, 150.0, 150.0, dt, regularized, 90.0);
+    let z = f64::from(rig.telemetry().sinkage);
+    let what = format!("Wong-Reece dt {dt} regularized {regularized}");
+    assert_steady(&rig, &model, Support::Sinkage(z), 150.0, 150.0, &what);
 }
 
 #[test]
-fn wong_reece_run_reaches_the_steady_state_at_the_sinkage_it_reached() {
-    for dt in [0.001, 0.016] {
-        for regularized in [false, true] {
-            let model = wong_reece();
-            // The wheel spins up for about a minute before eq. (19) holds it.
-            let rig = run_42(model, 150.0, 150.0, dt, regularized, 90.0);
-            let z = f64::from(rig.telemetry().sinkage);
-            let what = format!("Wong-Reece dt {dt} regularized {regularized}");
-            assert_steady(&rig, &model, Support::Sinkage(z), 150.0, 150.0, &what);
-        }
-    }
+fn wong_reece_1ms_reaches_the_steady_state_at_the_sinkage_it_reached() {
+    wong_reece_steady(0.001, false);
+}
+
+#[test]
+fn wong_reece_1ms_regularized_reaches_the_steady_state_at_the_sinkage_it_reached() {
+    wong_reece_steady(0.001, true);
+}
+
+#[test]
+fn wong_reece_16ms_reaches_the_steady_state_at_the_sinkage_it_reached() {
+    wong_reece_steady(0.016, false);
+}
+
+#[test]
+fn wong_reece_16ms_regularized_reaches_the_steady_state_at_the_sinkage_it_reached() {
+    wong_reece_steady(0.016, true);
 }
 
 /// The same system of forces gives the same motion (the paper's section
@@ -94,49 +133,61 @@ fn wong_reece_run_reaches_the_steady_state_at_the_sinkage_it_reached() {
 /// non-regularized torque-equivalent run oscillates at the start (the
 /// paper's Fig. 6 shows such oscillations), so its trajectory is not
 /// claimed; its steady state is, in the test above.
-#[test]
-fn force_and_torque_equivalent_runs_give_the_same_motion() {
-    for (dt, regularized) in [(0.001, false), (0.001, true), (0.016, true)] {
-        let reg = if regularized {
-            Regularization::ALL
-        } else {
-            Regularization::default()
-        };
-        let run = |d| {
-            let mut out = Vec::new();
-            let model = cone_index(d);
-            let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
-            let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0);
-            let actuation = Actuation::paper(150.0).unwrap();
-            rig.pull = 150.0;
-            for _ in 0..(10.0 / dt) as usize {
-                rig.torque = actuation.torque(f64::from(rig.omega())) as f32;
-                rig.step();
-                out.push((rig.vx(), rig.omega()));
-            }
-            out
-        };
-        let (force, torque) = (
-            run(Decomposition::ForceEquivalent),
-            run(Decomposition::TorqueEquivalent),
-        );
-        let scale = force.iter().map(|p| p.0.abs()).fold(0.0, f32::max);
-        let spin = force.iter().map(|p| p.1.abs()).fold(0.0, f32::max);
-        for (a, b) in force.iter().zip(&torque) {
-            assert!(
-                (a.0 - b.0).abs() < 0.01 * scale,
-                "dt {dt}: v_x {} vs {}",
-                a.0,
-                b.0
-            );
-            assert!(
-                (a.1 - b.1).abs() < 0.01 * spin,
-                "dt {dt}: omega {} vs {}",
-                a.1,
-                b.1
-            );
+fn assert_same_motion(dt: f32, regularized: bool) {
+    let reg = if regularized {
+        Regularization::ALL
+    } else {
+        Regularization::default()
+    };
+    let run = |d| {
+        let mut out = Vec::new();
+        let model = cone_index(d);
+        let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
+        let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0);
+        let actuation = Actuation::paper(150.0).unwrap();
+        rig.pull = 150.0;
+        for _ in 0..(10.0 / dt) as usize {
+            rig.torque = actuation.torque(f64::from(rig.omega())) as f32;
+            rig.step();
+            out.push((rig.vx(), rig.omega()));
         }
+        out
+    };
+    let (force, torque) = (
+        run(Decomposition::ForceEquivalent),
+        run(Decomposition::TorqueEquivalent),
+    );
+    let scale = force.iter().map(|p| p.0.abs()).fold(0.0, f32::max);
+    let spin = force.iter().map(|p| p.1.abs()).fold(0.0, f32::max);
+    for (a, b) in force.iter().zip(&torque) {
+        assert!(
+            (a.0 - b.0).abs() < 0.01 * scale,
+            "dt {dt}: v_x {} vs {}",
+            a.0,
+            b.0
+        );
+        assert!(
+            (a.1 - b.1).abs() < 0.01 * spin,
+            "dt {dt}: omega {} vs {}",
+            a.1,
+            b.1
+        );
     }
+}
+
+#[test]
+fn force_and_torque_equivalent_runs_give_the_same_motion_at_1ms() {
+    assert_same_motion(0.001, false);
+}
+
+#[test]
+fn force_and_torque_equivalent_runs_give_the_same_motion_at_1ms_regularized() {
+    assert_same_motion(0.001, true);
+}
+
+#[test]
+fn force_and_torque_equivalent_runs_give_the_same_motion_at_16ms_regularized() {
+    assert_same_motion(0.016, true);
 }
 
 /// Section 4.1: T_a = 150 N m, F_p = 0, Wong-Reece, from 1 cm above the
@@ -163,23 +214,30 @@ fn run_41(mode: ApplicationMode, dt: f32) -> (f32, bool) {
     (hi - lo, true)
 }
 
+fn assert_explicit_oscillates_where_implicit_and_damped_do_not(dt: f32) {
+    let (explicit, _) = run_41(ApplicationMode::Explicit { damping_ratio: 0.0 }, dt);
+    let (damped, damped_finite) = run_41(ApplicationMode::Explicit { damping_ratio: 0.1 }, dt);
+    let (implicit, implicit_finite) = run_41(ApplicationMode::Implicit, dt);
+    println!(
+        "dt {dt}: vertical velocity peak-to-peak explicit {explicit}, damped {damped}, implicit {implicit}"
+    );
+    assert!(
+        implicit_finite && implicit < 1e-3,
+        "dt {dt}: implicit {implicit}"
+    );
+    assert!(
+        damped_finite && damped < 0.05,
+        "dt {dt}: damped explicit {damped}"
+    );
+    assert!(explicit > 0.1, "dt {dt}: undamped explicit {explicit}");
+}
+
 #[test]
-fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not() {
-    for dt in [0.001, 0.016] {
-        let (explicit, _) = run_41(ApplicationMode::Explicit { damping_ratio: 0.0 }, dt);
-        let (damped, damped_finite) = run_41(ApplicationMode::Explicit { damping_ratio: 0.1 }, dt);
-        let (implicit, implicit_finite) = run_41(ApplicationMode::Implicit, dt);
-        println!(
-            "dt {dt}: vertical velocity peak-to-peak explicit {explicit}, damped {damped}, implicit {implicit}"
-        );
-        assert!(
-            implicit_finite && implicit < 1e-3,
-            "dt {dt}: implicit {implicit}"
-        );
-        assert!(
-            damped_finite && damped < 0.05,
-            "dt {dt}: damped explicit {damped}"
-        );
-        assert!(explicit > 0.1, "dt {dt}: undamped explicit {explicit}");
-    }
+fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not_at_1ms() {
+    assert_explicit_oscillates_where_implicit_and_damped_do_not(0.001);
+}
+
+#[test]
+fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not_at_16ms() {
+    assert_explicit_oscillates_where_implicit_and_damped_do_not(0.016);
 }

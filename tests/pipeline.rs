@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rapier3d::prelude::*;
-use terramech_workspace::rig::*;
+use testbed::rig::*;
 
 struct CountingHooks(AtomicUsize);
 
@@ -19,7 +19,7 @@ impl PhysicsHooks for CountingHooks {
 fn wheel_on_a_rock_that_is_not_soil_contacts_rigidly_and_user_hooks_run() {
     let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS + 0.6);
     // A rock on the ground, rigid, under the wheel; the user hooks it.
-    let rock = rig.world.colliders.insert(
+    let rock = rig.world.physics.colliders.insert(
         ColliderBuilder::cuboid(1.0, 1.0, 0.25)
             .translation(Vector::new(0.0, 0.0, 0.25))
             .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
@@ -39,52 +39,74 @@ fn wheel_on_a_rock_that_is_not_soil_contacts_rigidly_and_user_hooks_run() {
     let _ = rock;
 }
 
-#[test]
-fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
-    // Removing the wheel registration: rigid contact again.
+/// A rig that has rolled on the soil for half a second, sunk into it.
+fn sunk_rig() -> Rig {
     let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS - 0.02);
     rig.torque = 100.0;
     for _ in 0..30 {
         rig.step();
     }
     assert!(rig.telemetry().in_contact);
-    let joints_before = rig.world.impulse_joints.len();
-    assert_eq!(joints_before, 2);
+    assert!(rig.height() < RADIUS - 0.02, "sunk to {}", rig.height());
+    rig
+}
+
+/// Whether the wheel's collider has an active rigid contact with the
+/// ground box (a wheel on soil has none: the plugin's hooks drop the pair).
+fn rigid_contact(rig: &Rig) -> bool {
+    let physics = &rig.world.physics;
+    let wheel = physics.bodies[rig.body].colliders()[0];
+    physics
+        .narrow_phase
+        .contact_pair(wheel, rig.ground)
+        .is_some_and(|pair| pair.has_any_active_contact())
+}
+
+#[test]
+fn an_unregistered_wheel_contacts_the_ground_rigidly_again() {
+    let mut rig = sunk_rig();
+    assert!(!rigid_contact(&rig));
+    assert_eq!(rig.world.physics.impulse_joints.len(), 2);
     let w = &mut rig.world;
     let plugin = w.plugin.as_mut().unwrap();
     plugin
         .wheels
-        .remove(rig.wheel, &mut w.impulse_joints)
+        .remove(rig.wheel, &mut w.physics.impulse_joints)
         .unwrap();
-    assert_eq!(rig.world.impulse_joints.len(), 0);
+    assert_eq!(rig.world.physics.impulse_joints.len(), 0);
     for _ in 0..30 {
         rig.step();
     }
-    assert!(rig.vx().is_finite() && rig.height().is_finite());
+    // The rigid box pushes the wheel out: it rests on the surface z = 0.
+    assert!(rigid_contact(&rig));
+    let height = rig.height();
+    assert!((height - RADIUS).abs() < 0.005, "centre at {height}");
+}
 
-    // Removing the soil under a wheel: the wheel falls onto the rigid ground.
-    let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS - 0.02);
-    for _ in 0..30 {
-        rig.step();
-    }
+#[test]
+fn soil_removed_from_the_plugin_becomes_rigid_ground() {
+    let mut rig = sunk_rig();
     let ground = rig.ground;
     rig.plugin_mut().soils.remove(ground);
     for _ in 0..30 {
         rig.step();
     }
-    assert!(!rig.telemetry().in_contact && rig.height().is_finite());
+    assert!(!rig.telemetry().in_contact);
+    assert!(rigid_contact(&rig));
+    let height = rig.height();
+    assert!((height - RADIUS).abs() < 0.005, "centre at {height}");
+}
 
-    // Removing the wheel's body (and with it the joints) from Rapier.
-    let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS - 0.02);
-    for _ in 0..30 {
-        rig.step();
-    }
-    rig.world.bodies.remove(
+#[test]
+fn removing_the_wheels_body_from_rapier_does_not_panic() {
+    let mut rig = sunk_rig();
+    let physics = &mut rig.world.physics;
+    physics.bodies.remove(
         rig.body,
-        &mut rig.world.islands,
-        &mut rig.world.colliders,
-        &mut rig.world.impulse_joints,
-        &mut rig.world.multibody_joints,
+        &mut physics.islands,
+        &mut physics.colliders,
+        &mut physics.impulse_joints,
+        &mut physics.multibody_joints,
         true,
     );
     // The world steps on without the body (the rig's step would apply its
@@ -93,28 +115,30 @@ fn wheels_soils_and_bodies_removed_mid_run_do_not_panic() {
         rig.world.step();
     }
     assert!(!rig.telemetry().in_contact);
+    assert_eq!(rig.world.physics.impulse_joints.len(), 0);
+}
 
-    // Removing the soil collider itself from Rapier.
-    let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS - 0.02);
+#[test]
+fn removing_the_soil_collider_from_rapier_lets_the_wheel_fall() {
+    let mut rig = sunk_rig();
+    let before = rig.height();
+    let physics = &mut rig.world.physics;
+    physics
+        .colliders
+        .remove(rig.ground, &mut physics.islands, &mut physics.bodies, true);
     for _ in 0..30 {
         rig.step();
     }
-    rig.world.colliders.remove(
-        rig.ground,
-        &mut rig.world.islands,
-        &mut rig.world.bodies,
-        true,
-    );
-    for _ in 0..30 {
-        rig.step();
-    }
-    assert!(!rig.telemetry().in_contact && rig.height().is_finite());
+    assert!(!rig.telemetry().in_contact);
+    // Nothing is left under it: half a second of free fall, 1.2 m.
+    let fallen = before - rig.height();
+    assert!((fallen - 0.5 * G * 0.25).abs() < 0.1, "fell {fallen} m");
 }
 
 #[test]
 fn airborne_wheel_gets_no_constraint_and_spins_past_the_rapier_cap() {
     let mut rig = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, 2.0);
-    rig.world.gravity = Vector::ZERO;
+    rig.world.physics.gravity = Vector::ZERO;
     rig.torque = 50.0;
     for _ in 0..60 {
         rig.step();
@@ -125,6 +149,7 @@ fn airborne_wheel_gets_no_constraint_and_spins_past_the_rapier_cap() {
     assert!((omega - 50.0 / INERTIA).abs() < 0.5, "omega {omega}");
     assert!(
         rig.world
+            .physics
             .impulse_joints
             .iter()
             .all(|(_, j)| !j.data.is_enabled())
@@ -141,7 +166,7 @@ fn telemetry_reports_bounds_and_the_applied_normal() {
         rig.step();
     }
     let t = rig.telemetry();
-    let normal = t.component(rapier_terramech::Component::Normal);
+    let normal = t.component(rapier_terramech::ReactionComponent::Normal);
     assert!(t.in_contact && t.soil == Some(rig.ground));
     assert_eq!(normal.lower, 0.0);
     assert!(normal.upper >= normal.applied);

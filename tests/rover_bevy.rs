@@ -2,7 +2,7 @@
 //! ramp, and turning.
 
 use bevy::prelude::*;
-use terramech_workspace::bevy_rover::*;
+use rover_demo::*;
 
 const DT: f32 = 1.0 / 60.0;
 

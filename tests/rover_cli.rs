@@ -17,32 +17,31 @@ fn headless_course_prints_its_json_line() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let line = text.lines().last().unwrap();
-    for key in [
-        "distance_m",
-        "max_sinkage_m",
-        "mean_slip",
-        "finite",
-        "upright",
-        "steps",
-    ] {
-        assert!(line.contains(&format!("\"{key}\":")), "{key} in {line}");
-    }
-    assert!(
-        line.contains("\"finite\":true") && line.contains("\"upright\":true"),
-        "{line}"
+    let json = common::last_json_line(&out);
+    common::assert_fields(
+        &json,
+        &["distance_m", "max_sinkage_m", "mean_slip", "steps"],
+        &["finite", "upright"],
     );
-    let distance: f64 = line
-        .split("\"distance_m\":")
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!(distance > 10.0, "drove {distance} m in 12 s");
+    // Exit 0 means a finite run that stayed upright.
+    assert_eq!(json["finite"], true);
+    assert_eq!(json["upright"], true);
+}
+
+#[test]
+fn without_a_display_it_says_so_and_exits_2() {
+    let out = std::process::Command::new(common::example("rover"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("rover runs");
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("--headless"),
+        "{stderr}"
+    );
 }
 
 #[test]

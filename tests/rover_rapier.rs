@@ -4,8 +4,8 @@
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use terramech_workspace::rover::Rover;
-use terramech_workspace::world::SoilWorld;
+use testbed::rover::Rover;
+use testbed::world::SoilWorld;
 
 /// A rover on a soil box tilted by `roll` about the heading (x).
 fn rover_on(preset: Preset, roll: f32) -> (SoilWorld, Rover) {
@@ -22,14 +22,14 @@ fn rover_on(preset: Preset, roll: f32) -> (SoilWorld, Rover) {
 }
 
 fn chassis<'a>(world: &'a SoilWorld, rover: &Rover) -> &'a RigidBody {
-    &world.bodies[rover.chassis]
+    &world.physics.bodies[rover.chassis]
 }
 
 #[test]
 fn rover_drives_forward_on_firm_sand() {
     let (mut world, rover) = rover_on(Preset::LeteSand, 0.0);
     for _ in 0..300 {
-        rover.drive(&mut world.bodies, [150.0; 4]);
+        rover.drive(&mut world.physics.bodies, [150.0; 4]);
         world.step();
     }
     let c = chassis(&world, &rover);
@@ -46,7 +46,7 @@ fn rover_drives_forward_on_firm_sand() {
 fn rover_turns_by_skid_steering() {
     let (mut world, rover) = rover_on(Preset::LeteSand, 0.0);
     for _ in 0..240 {
-        rover.drive(&mut world.bodies, [150.0, -150.0, 150.0, -150.0]);
+        rover.drive(&mut world.physics.bodies, [150.0, -150.0, 150.0, -150.0]);
         world.step();
     }
     let c = chassis(&world, &rover);

@@ -1,125 +1,50 @@
-//! The single_wheel example as a user runs it: the steady scenarios reach
-//! the steady state the terramech crate predicts, the unstable explicit
-//! case is reported, and bad flags exit 2.
+//! The single_wheel example's command line: its JSON line, CSV, figures
+//! and exit codes. The physics of its runs (the paper's section 4) is
+//! checked in `tests/paper_section4.rs`, on the same rig.
 
 mod common;
 
 use std::process::Output;
 
-use terramech::steady::{Actuation, single_wheel_steady_state};
-use terramech::{Decomposition, Model, Preset, Support, Wheel};
-
 fn run(args: &[&str]) -> Output {
     common::run_example("single_wheel", args)
 }
 
-/// The value of `key` in the last stdout line's JSON object.
-fn json_value(out: &Output, key: &str) -> String {
-    let text = String::from_utf8_lossy(&out.stdout);
-    let line = text.lines().last().expect("a JSON line");
-    let start = line
-        .find(&format!("\"{key}\":"))
-        .unwrap_or_else(|| panic!("{key} in {line}"))
-        + key.len()
-        + 3;
-    let rest = &line[start..];
-    rest[..rest.find([',', '}']).unwrap()].to_owned()
-}
-
-fn json_number(out: &Output, key: &str) -> f64 {
-    json_value(out, key).parse().unwrap()
-}
-
-const LOAD: f64 = 116.0 * 9.81;
-
-fn assert_steady(out: &Output, model: &Model, support: Support, t_max: f64, pull: f64, what: &str) {
-    assert!(
-        out.status.success(),
-        "{what}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(json_value(out, "stable"), "true", "{what}");
-    let p = single_wheel_steady_state(
-        model,
-        &Wheel::paper(),
-        support,
-        pull,
-        &Actuation::paper(t_max).unwrap(),
-    )
-    .unwrap();
-    for (key, want) in [
-        ("slip", p.point.slip),
-        ("omega_rad_s", p.omega),
-        ("vx_m_s", p.vx),
-    ] {
-        let got = json_number(out, key);
-        assert!(
-            (got - want).abs() < 0.01 * want.abs(),
-            "{what}: {key} {got} vs predicted {want}"
-        );
-    }
-}
+const NUMBERS: [&str; 8] = [
+    "slip",
+    "omega_rad_s",
+    "vx_m_s",
+    "sinkage_m",
+    "fn_n",
+    "ft_n",
+    "fc_n",
+    "trr_nm",
+];
 
 #[test]
-fn steady_cone_index_runs_reach_the_predicted_steady_state() {
-    let soil = Preset::Table1.soil().cone_index.unwrap();
-    let cases = [
-        ("cone-index-force", Decomposition::ForceEquivalent, 250.0),
-        ("cone-index-torque", Decomposition::TorqueEquivalent, 150.0),
-    ];
-    for (name, decomposition, load) in cases {
-        for dt in ["0.016", "0.001"] {
-            let out = run(&[
-                "--scenario",
-                "steady",
-                "--model",
-                name,
-                "--dt",
-                dt,
-                "--duration",
-                "15",
-            ]);
-            let model = Model::ConeIndex(soil, decomposition);
-            assert_steady(
-                &out,
-                &model,
-                Support::Load(LOAD),
-                load,
-                load,
-                &format!("{name} dt {dt}"),
-            );
-            let bn = json_number(&out, "bn");
-            assert!(
-                (bn - 400e3 * 0.25 * 0.5588 / LOAD / (1.0 + 3.0 * 0.25 / 0.5588)).abs() < 0.05,
-                "Bn {bn}"
-            );
-        }
-    }
-}
-
-#[test]
-fn steady_wong_reece_run_reaches_the_steady_state_at_its_sinkage() {
-    for dt in ["0.016", "0.001"] {
+fn a_run_ends_with_its_json_line() {
+    for model in ["wong-reece", "cone-index-force", "cone-index-torque"] {
         let out = run(&[
             "--scenario",
             "steady",
             "--model",
-            "wong-reece",
-            "--dt",
-            dt,
-            "--regularized",
+            model,
+            "--duration",
+            "0.5",
         ]);
-        let z = json_number(&out, "sinkage_m");
-        let model = Model::WongReece(Preset::Table1.soil().wong_reece.unwrap());
-        assert_steady(
-            &out,
-            &model,
-            Support::Sinkage(z),
-            150.0,
-            150.0,
-            &format!("Wong-Reece dt {dt}"),
+        assert!(
+            out.status.success(),
+            "{model}: {}",
+            String::from_utf8_lossy(&out.stderr)
         );
-        assert_eq!(json_value(&out, "bn"), "null");
+        let mut json = common::last_json_line(&out);
+        let bn = json.remove("bn").expect("bn");
+        // The mobility number exists for the cone-index model only.
+        assert_eq!(bn.is_null(), model == "wong-reece", "{model}: bn {bn}");
+        if !bn.is_null() {
+            assert!(bn.as_f64().is_some_and(f64::is_finite), "{model}: bn {bn}");
+        }
+        common::assert_fields(&json, &NUMBERS, &["stable"]);
     }
 }
 
@@ -127,9 +52,9 @@ fn steady_wong_reece_run_reaches_the_steady_state_at_its_sinkage() {
 fn undamped_explicit_run_is_reported_unstable_and_exits_0() {
     let out = run(&["--mode", "explicit", "--dt", "0.016"]);
     assert!(out.status.success());
-    assert_eq!(json_value(&out, "stable"), "false");
+    assert_eq!(common::last_json_line(&out)["stable"], false);
     let damped = run(&["--mode", "explicit", "--damping", "0.1", "--dt", "0.016"]);
-    assert_eq!(json_value(&damped, "stable"), "true");
+    assert_eq!(common::last_json_line(&damped)["stable"], true);
 }
 
 #[test]

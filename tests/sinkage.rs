@@ -4,7 +4,7 @@
 use rapier_terramech::{Terramech, WheelBuilder};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset, Wheel};
-use terramech_workspace::rig::*;
+use testbed::rig::*;
 
 #[test]
 fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
@@ -21,7 +21,7 @@ fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
         let steps = (5.0 / dt) as usize;
         for k in 0..steps {
             let t = k as f32 * dt;
-            rig.world.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
+            rig.world.physics.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
             rig.step();
         }
         let z = f64::from(rig.telemetry().sinkage);
@@ -31,7 +31,7 @@ fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
         );
         let normal = rig
             .telemetry()
-            .component(rapier_terramech::Component::Normal)
+            .component(rapier_terramech::ReactionComponent::Normal)
             .applied;
         assert!(
             (f64::from(normal) - LOAD).abs() < 0.01 * LOAD,

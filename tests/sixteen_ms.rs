@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 use rapier_terramech::SteppingStrategy;
 use terramech::Decomposition;
-use terramech_workspace::rig::*;
+use testbed::rig::*;
 
 /// One row of the planar wheel's MLCP: u = J v, force lambda in
 /// [lower, upper]; hard (u = u_r inside the bounds) when `damping` is 0,
@@ -118,7 +118,7 @@ fn slipping_rig(dt: f32, omega: f32, stepping: SteppingStrategy) -> Rig {
     // One step at rest builds the broad-phase pairs; then the wheel is put
     // back at equilibrium, spinning, with the motor on.
     rig.step();
-    rig.world.bodies[rig.body]
+    rig.world.physics.bodies[rig.body]
         .set_translation(rapier3d::math::Vector::new(0.0, 0.0, RADIUS - z0), true);
     rig.set_velocity(0.0, omega);
     rig.torque = 150.0;
@@ -231,7 +231,7 @@ fn slipping_wheel_over_one_second_matches_the_1ms_run() {
 fn rolling_wheel_does_not_slip_at_16ms() {
     let v = 2.0;
     let mut rig = slipping_rig(1.0 / 60.0, v / RADIUS, SteppingStrategy::default());
-    rig.world.bodies[rig.body].set_linvel(rapier3d::math::Vector::new(v, 0.0, 0.0), true);
+    rig.world.physics.bodies[rig.body].set_linvel(rapier3d::math::Vector::new(v, 0.0, 0.0), true);
     rig.torque = 10.0;
     for _ in 0..120 {
         rig.step();

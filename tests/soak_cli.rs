@@ -7,26 +7,31 @@ mod common;
 #[test]
 fn three_minutes_of_random_driving_stay_finite() {
     let out = common::run_example("soak", &["--minutes", "3", "--seed", "7"]);
-    let line = String::from_utf8(out.stdout).unwrap();
     assert!(
         out.status.success(),
-        "{line} {}",
+        "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for key in [
-        "simulated_s",
-        "commands",
-        "respawns",
-        "max_speed_mps",
-        "max_sinkage_m",
-        "max_slip",
-        "max_normal_n",
-        "finite",
-    ] {
-        assert!(line.contains(&format!("\"{key}\":")), "{key} in {line}");
-    }
-    assert!(line.contains("\"finite\":true"), "{line}");
-    assert!(line.contains("\"simulated_s\":180"), "{line}");
+    let json = common::last_json_line(&out);
+    common::assert_fields(
+        &json,
+        &[
+            "simulated_s",
+            "steps",
+            "commands",
+            "respawns",
+            "distance_m",
+            "max_speed_mps",
+            "max_sinkage_m",
+            "max_slip",
+            "max_normal_n",
+            "clamped_wheel_steps",
+            "wall_s",
+        ],
+        &["finite"],
+    );
+    assert_eq!(json["finite"], true);
+    assert_eq!(json["simulated_s"].as_f64(), Some(180.0));
 }
 
 #[test]

@@ -4,7 +4,7 @@ use rapier_terramech::{Terramech, WheelBuilder, WheelHandle};
 use rapier3d::parry::utils::Array2;
 use rapier3d::prelude::*;
 use terramech::{Model, Preset, Wheel};
-use terramech_workspace::world::SoilWorld;
+use testbed::world::SoilWorld;
 
 const R: f32 = 0.3;
 const B: f32 = 0.2;
@@ -26,17 +26,17 @@ fn add_wheel(
     y: f32,
     can_sleep: bool,
 ) -> (RigidBodyHandle, WheelHandle) {
-    let body = world.bodies.insert(
+    let body = world.physics.bodies.insert(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(x, y + R, 0.0))
             .enabled_rotations(false, false, true)
             .gyroscopic_forces_enabled(false)
             .can_sleep(can_sleep),
     );
-    let collider = world.colliders.insert_with_parent(
+    let collider = world.physics.colliders.insert_with_parent(
         ColliderBuilder::ball(R).mass(M),
         body,
-        &mut world.bodies,
+        &mut world.physics.bodies,
     );
     let wheel = WheelBuilder::new(collider, R, B)
         .axle(Vector::Z)
@@ -45,15 +45,17 @@ fn add_wheel(
     let plugin = world.plugin.as_mut().unwrap();
     (
         body,
-        plugin
-            .wheels
-            .insert(wheel, &mut world.colliders, &mut world.bodies),
+        plugin.wheels.insert(
+            wheel,
+            &mut world.physics.colliders,
+            &mut world.physics.bodies,
+        ),
     )
 }
 
 /// One step with gravity `g` [m/s^2] along -y.
 fn step(world: &mut SoilWorld, g: f32) {
-    world.gravity = Vector::new(0.0, -g, 0.0);
+    world.physics.gravity = Vector::new(0.0, -g, 0.0);
     world.step();
 }
 
@@ -64,7 +66,7 @@ fn model(preset: Preset) -> Model {
 #[test]
 fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
     let mut world = new_world();
-    let heightfield = world.colliders.insert(
+    let heightfield = world.physics.colliders.insert(
         ColliderBuilder::heightfield_with_flags(
             Array2::new(9, 9, vec![0.0; 81]),
             Vector::new(8.0, 1.0, 8.0),
@@ -73,7 +75,7 @@ fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
         .translation(Vector::new(-10.0, 0.0, 0.0)),
     );
     let v = |x: f32, z: f32| Vector::new(x, 0.0, z);
-    let trimesh = world.colliders.insert(
+    let trimesh = world.physics.colliders.insert(
         ColliderBuilder::trimesh(
             vec![v(-4.0, -4.0), v(4.0, -4.0), v(4.0, 4.0), v(-4.0, 4.0)],
             vec![[0, 3, 2], [0, 2, 1]],
@@ -81,6 +83,7 @@ fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
         .unwrap(),
     );
     let cuboid = world
+        .physics
         .colliders
         .insert(ColliderBuilder::cuboid(4.0, 1.0, 4.0).translation(Vector::new(10.0, -1.0, 0.0)));
     let cases = [
@@ -94,7 +97,7 @@ fn heightfield_trimesh_and_cuboid_soils_carry_their_wheels_in_one_world() {
         wheels.push(add_wheel(&mut world, x, 0.0, false));
     }
     // Gravity ramps to g over 8 s and holds for 1 s: a slowly applied load.
-    let dt = world.params.dt;
+    let dt = world.physics.integration_parameters.dt;
     for k in 0..(9.0 / dt) as usize {
         step(&mut world, 9.81 * (k as f32 * dt / 8.0).min(1.0));
     }
@@ -126,9 +129,11 @@ fn a_wheel_on_two_soils_uses_the_one_it_sinks_deeper_into() {
     let mut world = new_world();
     // Firm ground with a sand layer 2 cm above it at x > 0.
     let firm = world
+        .physics
         .colliders
         .insert(ColliderBuilder::cuboid(10.0, 1.0, 10.0).translation(Vector::new(0.0, -1.0, 0.0)));
     let sand = world
+        .physics
         .colliders
         .insert(ColliderBuilder::cuboid(5.0, 0.01, 10.0).translation(Vector::new(5.0, 0.01, 0.0)));
     plugin(&mut world)
@@ -161,6 +166,7 @@ fn a_wheel_on_two_soils_uses_the_one_it_sinks_deeper_into() {
 fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
     let mut world = new_world();
     let ground = world
+        .physics
         .colliders
         .insert(ColliderBuilder::cuboid(50.0, 1.0, 50.0).translation(Vector::new(0.0, -1.0, 0.0)));
     plugin(&mut world)
@@ -170,10 +176,10 @@ fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
     let mut slept = false;
     for _ in 0..600 {
         step(&mut world, 9.81);
-        slept |= world.bodies[body].is_sleeping();
+        slept |= world.physics.bodies[body].is_sleeping();
     }
     assert!(slept, "the wheel never fell asleep");
-    assert!(world.bodies[body].is_sleeping());
+    assert!(world.physics.bodies[body].is_sleeping());
     let handle = world
         .plugin
         .as_ref()
@@ -195,15 +201,15 @@ fn a_sleeping_wheel_stays_put_and_wakes_to_drive() {
         asleep.in_contact,
         "a sleeping wheel keeps its last telemetry"
     );
-    let y_asleep = world.bodies[body].translation().y;
+    let y_asleep = world.physics.bodies[body].translation().y;
     assert!(y_asleep.is_finite() && y_asleep < R && y_asleep > 0.0);
     // A drive torque above the compaction resistance's F_c r wakes it;
     // forward spin about +z rolls it towards -x.
-    world.bodies[body].add_torque(Vector::new(0.0, 0.0, 200.0), true);
+    world.physics.bodies[body].add_torque(Vector::new(0.0, 0.0, 200.0), true);
     for _ in 0..60 {
         step(&mut world, 9.81);
     }
-    let b = &world.bodies[body];
+    let b = &world.physics.bodies[body];
     assert!(!b.is_sleeping());
     assert!(b.linvel().x < -0.1, "not driving: {:?}", b.linvel());
     assert!(b.translation().y > 0.0);

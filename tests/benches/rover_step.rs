@@ -10,8 +10,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use terramech_workspace::rover::Rover;
-use terramech_workspace::world::SoilWorld;
+use testbed::rover::Rover;
+use testbed::world::SoilWorld;
 
 /// The rover on a soil box of the paper's Table 1 (or a rigid box), driven
 /// at a constant 60 N m per wheel and stepped for a second.
@@ -25,7 +25,7 @@ fn world(soil: bool) -> (SoilWorld, Rover) {
         Regularization::default(),
     );
     for _ in 0..60 {
-        rover.drive(&mut world.bodies, [60.0; 4]);
+        rover.drive(&mut world.physics.bodies, [60.0; 4]);
         world.step();
     }
     (world, rover)
@@ -36,7 +36,7 @@ fn rover_step(c: &mut Criterion) {
         let (mut world, rover) = world(soil);
         c.bench_function(name, |b| {
             b.iter(|| {
-                rover.drive(&mut world.bodies, [60.0; 4]);
+                rover.drive(&mut world.physics.bodies, [60.0; 4]);
                 world.step();
             })
         });
@@ -47,13 +47,17 @@ fn rover_step(c: &mut Criterion) {
             let w = &mut world;
             let plugin = w.plugin.as_mut().unwrap();
             plugin.pre_step(
-                &w.params,
-                &mut w.bodies,
-                &w.colliders,
-                &w.narrow_phase,
-                &mut w.impulse_joints,
+                &w.physics.integration_parameters,
+                &mut w.physics.bodies,
+                &w.physics.colliders,
+                &w.physics.narrow_phase,
+                &mut w.physics.impulse_joints,
             );
-            plugin.post_step(&w.params, &mut w.bodies, &w.impulse_joints);
+            plugin.post_step(
+                &w.physics.integration_parameters,
+                &mut w.physics.bodies,
+                &w.physics.impulse_joints,
+            );
             black_box(&w.plugin);
         })
     });

@@ -38,3 +38,37 @@ pub fn assert_bad_input_exits_2(name: &str, cases: &[(&[&str], &str)]) {
         assert!(stderr.contains(needle), "{name} {args:?}: {stderr}");
     }
 }
+
+/// The JSON object on the last line of `out`'s stdout.
+pub fn last_json_line(out: &Output) -> serde_json::Map<String, serde_json::Value> {
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().last().expect("a JSON line on stdout");
+    match serde_json::from_str(line) {
+        Ok(serde_json::Value::Object(map)) => map,
+        other => panic!("not a JSON object: {line} ({other:?})"),
+    }
+}
+
+/// Asserts that `object` has exactly `keys`, each a finite number, except
+/// `booleans`, which are booleans.
+pub fn assert_fields(
+    object: &serde_json::Map<String, serde_json::Value>,
+    numbers: &[&str],
+    booleans: &[&str],
+) {
+    let mut expected: Vec<&str> = numbers.iter().chain(booleans).copied().collect();
+    expected.sort_unstable();
+    let mut got: Vec<&str> = object.keys().map(String::as_str).collect();
+    got.sort_unstable();
+    assert_eq!(got, expected, "{object:?}");
+    for key in numbers {
+        assert!(
+            object[*key].as_f64().is_some_and(f64::is_finite),
+            "{key}: {}",
+            object[*key]
+        );
+    }
+    for key in booleans {
+        assert!(object[*key].is_boolean(), "{key}: {}", object[*key]);
+    }
+}

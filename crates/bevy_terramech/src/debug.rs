@@ -2,6 +2,8 @@
 
 use bevy::prelude::*;
 
+use rapier_terramech::ReactionComponent;
+
 use crate::plugin::SoilWheelTelemetry;
 
 /// Draws, for every wheel on soil: the contact patch (a circle in the
@@ -9,7 +11,8 @@ use crate::plugin::SoilWheelTelemetry;
 /// contact point up to the soil surface) and the applied normal, traction
 /// and lateral forces as arrows scaled by `metres_per_newton`.
 pub struct TerramechDebugPlugin {
-    /// Arrow length per newton \[m/N\]; default 0.5 m per kN.
+    /// Arrow length per newton \[m/N\]; default 0.5 m per kN, so the demo
+    /// rover's 1.1 kN wheel load draws an arrow about its wheel's diameter.
     pub metres_per_newton: f32,
 }
 
@@ -49,11 +52,20 @@ fn draw_contacts(mut gizmos: Gizmos, scale: Res<DebugScale>, wheels: Query<&Soil
             Color::srgb(0.9, 0.6, 0.2),
         );
         gizmos.line(point, surface, Color::srgb(1.0, 0.9, 0.1));
-        let c = &t.components;
+        let applied = |c: ReactionComponent| t.component(c).applied;
         let arrows = [
-            (normal * c[0].applied, Color::srgb(0.2, 0.6, 1.0)),
-            (forward * c[1].applied, Color::srgb(0.2, 0.9, 0.3)),
-            (lateral * c[4].applied, Color::srgb(0.9, 0.2, 0.8)),
+            (
+                normal * applied(ReactionComponent::Normal),
+                Color::srgb(0.2, 0.6, 1.0),
+            ),
+            (
+                forward * applied(ReactionComponent::Traction),
+                Color::srgb(0.2, 0.9, 0.3),
+            ),
+            (
+                lateral * applied(ReactionComponent::Lateral),
+                Color::srgb(0.9, 0.2, 0.8),
+            ),
         ];
         for (force, color) in arrows {
             let end = surface + force * scale.0;

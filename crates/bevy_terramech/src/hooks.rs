@@ -9,14 +9,14 @@ use crate::plugin::TerramechState;
 /// bevy_rapier3d physics hooks: wheel-soil pairs are filtered out as by
 /// `rapier_terramech::TerramechHooks`; every other pair goes to the user's hooks `U`
 /// (`()` by default, which keeps Rapier's default response). Use it as
-/// `RapierPhysicsPlugin::<TerramechHooks<YourHooks>>`.
+/// `RapierPhysicsPlugin::<BevyTerramechHooks<YourHooks>>`.
 #[derive(SystemParam)]
-pub struct TerramechHooks<'w, 's, U: SystemParam + 'static = ()> {
+pub struct BevyTerramechHooks<'w, 's, U: SystemParam + 'static = ()> {
     state: Option<Res<'w, TerramechState>>,
     user: StaticSystemParam<'w, 's, U>,
 }
 
-impl<U> BevyPhysicsHooks for TerramechHooks<'_, '_, U>
+impl<U> BevyPhysicsHooks for BevyTerramechHooks<'_, '_, U>
 where
     U: SystemParam + 'static,
     for<'w, 's> bevy::ecs::system::SystemParamItem<'w, 's, U>: BevyPhysicsHooks,

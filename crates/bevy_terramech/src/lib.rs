@@ -1,13 +1,59 @@
 //! Bevy integration of `rapier-terramech`: soft-soil wheel contact for
 //! `bevy_rapier3d` apps.
 //!
-//! Add [`TerramechPlugin`] next to `RapierPhysicsPlugin::<TerramechHooks>`
-//! (or `TerramechHooks<YourHooks>` to keep your own hooks), run the physics
-//! in `FixedUpdate` with `TimestepMode::Fixed { substeps: 1, .. }` so that
-//! the plugin's pre-step runs before every Rapier step, then mark colliders
-//! with [`SoilCollider`] and wheel colliders with [`SoilWheel`]. Each wheel
-//! gets a [`SoilWheelTelemetry`] after every step. [`TerramechDebugPlugin`]
-//! draws contact patches, sinkage and force arrows with gizmos.
+//! Add [`TerramechPlugin`] next to `RapierPhysicsPlugin::<BevyTerramechHooks>`
+//! (or `BevyTerramechHooks<YourHooks>` to keep your own hooks), then mark
+//! colliders with [`SoilCollider`] and wheel colliders with [`SoilWheel`].
+//! The plugin's systems run around bevy_rapier3d's step in whichever
+//! schedule it steps in; a `TimestepMode` that steps Rapier several times
+//! per run stops the app at startup with a [`TerramechSetupError`]. Each
+//! wheel gets a [`SoilWheelTelemetry`] after every step.
+//! [`TerramechDebugPlugin`] draws contact patches, sinkage and force arrows
+//! with gizmos.
+//!
+//! A wheel on LETE sand in a windowless app, bevy_rapier3d at its defaults
+//! (`PostUpdate`), a fixed 60 Hz step:
+//!
+//! ```
+//! use std::time::Duration;
+//!
+//! use bevy::prelude::*;
+//! use bevy::time::TimeUpdateStrategy;
+//! use bevy_rapier3d::prelude::*;
+//! use bevy_terramech::{BevyTerramechHooks, ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechPlugin};
+//! use rapier_terramech::ReactionComponent;
+//! use terramech::Preset;
+//!
+//! let mut app = App::new();
+//! app.add_plugins((
+//!     MinimalPlugins,
+//!     AssetPlugin::default(),
+//!     TransformPlugin,
+//!     RapierPhysicsPlugin::<BevyTerramechHooks>::default(),
+//!     TerramechPlugin::default(),
+//! ))
+//! .insert_resource(TimestepMode::Fixed { dt: 1.0 / 60.0, substeps: 1 })
+//! .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)));
+//! app.world_mut().spawn((
+//!     Collider::cuboid(5.0, 0.5, 5.0),
+//!     Transform::from_xyz(0.0, -0.5, 0.0),
+//!     SoilCollider::new(Preset::LeteSand.soil(), ModelKind::WongReece),
+//! ));
+//! // A 40 kg wheel of radius 0.3 m resting on the sand, axle along z.
+//! let wheel = app.world_mut().spawn((
+//!     RigidBody::Dynamic,
+//!     Collider::ball(0.3),
+//!     ColliderMassProperties::Mass(40.0),
+//!     Transform::from_xyz(0.0, 0.3, 0.0),
+//!     SoilWheel::new(0.3, 0.2).with_axle(Vec3::Z),
+//! )).id();
+//! for _ in 0..60 {
+//!     app.update();
+//! }
+//! let telemetry = app.world().get::<SoilWheelTelemetry>(wheel).expect("registered").0;
+//! let normal = telemetry.component(ReactionComponent::Normal).applied;
+//! assert!((normal - 40.0 * 9.81).abs() < 0.02 * 40.0 * 9.81, "{normal} N");
+//! ```
 //!
 //! Units are SI (m, N, N m, s, rad).
 
@@ -18,9 +64,15 @@ mod plugin;
 
 pub use asset::{SoilAsset, SoilAssetLoader};
 pub use debug::TerramechDebugPlugin;
-pub use hooks::TerramechHooks;
+pub use hooks::BevyTerramechHooks;
 pub use plugin::{
     ModelKind, SoilCollider, SoilSource, SoilWheel, SoilWheelTelemetry, TerramechPlugin,
-    TerramechState, TerramechSystems,
+    TerramechSetup, TerramechSetupError, TerramechState, TerramechSystems,
 };
 pub use rapier_terramech;
+
+/// The README's Rust snippets, compiled and run as doctests here, where
+/// every crate they use is a dependency.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -7,8 +7,8 @@ use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 use bevy_rapier3d::rapier::prelude::{ColliderHandle, IntegrationParameters};
 use rapier_terramech::{
-    ApplicationMode, Regularization, SteppingStrategy, Terramech, TerramechSettings, WheelBuilder,
-    WheelHandle, WheelTelemetry,
+    ApplicationMode, Regularization, SteppingStrategy, Terramech, TerramechError,
+    TerramechSettings, WheelBuilder, WheelHandle, WheelTelemetry,
 };
 use terramech::{Decomposition, Model};
 
@@ -110,18 +110,21 @@ impl SoilWheel {
     }
 
     /// With the axle along `axle` (body frame).
+    #[must_use]
     pub fn with_axle(mut self, axle: Vec3) -> Self {
         self.axle = axle;
         self
     }
 
     /// With the application mode.
+    #[must_use]
     pub fn with_mode(mut self, mode: ApplicationMode) -> Self {
         self.mode = mode;
         self
     }
 
     /// With regularized rows.
+    #[must_use]
     pub fn with_regularization(mut self, regularization: Regularization) -> Self {
         self.regularization = regularization;
         self
@@ -161,19 +164,54 @@ pub enum TerramechSystems {
     PostStep,
 }
 
-/// The Bevy plugin. Its systems run in the schedule bevy_rapier3d steps in
-/// (`FixedUpdate` by default, to go with `RapierPhysicsPlugin::in_fixed_schedule`).
+/// Why the plugin cannot run around bevy_rapier3d's step; the app stops at
+/// startup with this message (exit code 2).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TerramechSetupError {
+    /// No schedule runs bevy_rapier3d's step.
+    #[error(
+        "bevy_terramech: no schedule contains PhysicsSet::StepSimulation; add RapierPhysicsPlugin::<BevyTerramechHooks> (before TerramechPlugin when the app is stepped with update() alone)"
+    )]
+    NoRapierPlugin,
+    /// More than one schedule configures bevy_rapier3d's step sets.
+    #[error(
+        "bevy_terramech: PhysicsSet::StepSimulation is configured in {0} schedules; order systems against it only in the schedule RapierPhysicsPlugin runs in"
+    )]
+    AmbiguousSchedule(usize),
+    /// bevy_rapier3d steps Rapier several times per schedule run, with no
+    /// room for the pre-step in between.
+    #[error(
+        "bevy_terramech: TimestepMode::{0} steps Rapier several times per run; use TimestepMode::Fixed {{ dt, substeps: 1 }} (or Variable with substeps: 1), and a higher fixed rate instead of substeps"
+    )]
+    SeveralStepsPerRun(String),
+    /// Split steps divide the fixed timestep, which needs the fixed schedule.
+    #[error(
+        "bevy_terramech: SteppingStrategy::SplitSteps needs RapierPhysicsPlugin::in_fixed_schedule() and TimestepMode::Fixed; use SingleSubstep otherwise"
+    )]
+    SplitStepsNeedFixedSchedule,
+}
+
+/// The schedule the plugin's systems run in, or the error that stopped the
+/// app at startup (for tests and tools that run the app without a log).
+#[derive(Resource, Debug, Clone, PartialEq)]
+pub struct TerramechSetup(pub Result<InternedScheduleLabel, TerramechSetupError>);
+
+/// The Bevy plugin. Its systems run around bevy_rapier3d's step, in the
+/// schedule `RapierPhysicsPlugin` steps in (`PostUpdate` by default,
+/// `FixedUpdate` with `in_fixed_schedule()`), found when the app starts;
+/// a configuration it cannot follow stops the app with a
+/// [`TerramechSetupError`].
 ///
 /// Stepping: bevy_rapier3d runs one Rapier step per schedule run with
-/// `TimestepMode::Fixed { substeps: 1, .. }`, so the plugin cannot split a
-/// step itself. [`SteppingStrategy::SingleSubstep`] (the default here) sets
-/// Rapier's solver to one substep; [`SteppingStrategy::SplitSteps`]
-/// `{ steps: n }` divides the fixed timestep by n (the fixed schedule then
-/// runs n times as often) with one substep each; `Unchanged` leaves
-/// Rapier's parameters.
+/// `TimestepMode::Fixed { substeps: 1, .. }` or `Variable { substeps: 1,
+/// .. }`, so the plugin cannot split a step itself.
+/// [`SteppingStrategy::SingleSubstep`] (the default here) sets Rapier's
+/// solver to one substep; [`SteppingStrategy::SplitSteps`] `{ steps: n }`
+/// (fixed schedule and timestep only) divides the fixed timestep by n (the
+/// fixed schedule then runs n times as often) with one substep each;
+/// `Unchanged` leaves Rapier's parameters.
 pub struct TerramechPlugin {
     settings: TerramechSettings,
-    schedule: InternedScheduleLabel,
 }
 
 impl Default for TerramechPlugin {
@@ -183,63 +221,159 @@ impl Default for TerramechPlugin {
                 stepping: SteppingStrategy::SingleSubstep,
                 ..TerramechSettings::default()
             },
-            schedule: FixedUpdate.intern(),
         }
     }
 }
 
 impl TerramechPlugin {
-    /// With plugin-wide settings.
-    pub fn with_settings(mut self, settings: TerramechSettings) -> Self {
-        self.settings = settings;
-        self
+    /// With plugin-wide settings, or the first setting out of range.
+    pub fn with_settings(settings: TerramechSettings) -> Result<Self, TerramechError> {
+        Ok(Self {
+            settings: settings.validate()?,
+        })
     }
 
-    /// With a stepping strategy.
-    pub fn with_stepping(mut self, stepping: SteppingStrategy) -> Self {
-        self.settings.stepping = stepping;
-        self
-    }
-
-    /// In the schedule bevy_rapier3d runs in (`FixedUpdate` by default).
-    pub fn in_schedule(mut self, schedule: impl ScheduleLabel) -> Self {
-        self.schedule = schedule.intern();
-        self
+    /// The default settings with `stepping`, or its error.
+    pub fn with_stepping(stepping: SteppingStrategy) -> Result<Self, TerramechError> {
+        Self::with_settings(TerramechSettings {
+            stepping,
+            ..Self::default().settings
+        })
     }
 }
 
 impl Plugin for TerramechPlugin {
     fn build(&self, app: &mut App) {
-        let mut state = TerramechState::default();
-        state.plugin.settings = self.settings;
-        app.insert_resource(state)
-            .init_asset::<SoilAsset>()
-            .init_asset_loader::<SoilAssetLoader>()
-            .configure_sets(
-                self.schedule,
-                (
-                    TerramechSystems::Register
-                        .after(PhysicsSet::SyncBackend)
-                        .before(PhysicsSet::StepSimulation),
-                    TerramechSystems::PreStep
-                        .after(TerramechSystems::Register)
-                        .before(PhysicsSet::StepSimulation),
-                    TerramechSystems::PostStep
-                        .after(PhysicsSet::StepSimulation)
-                        .before(PhysicsSet::Writeback),
-                ),
-            )
-            .add_systems(
-                self.schedule,
-                (
-                    (apply_stepping, register_soils, register_wheels)
-                        .chain()
-                        .in_set(TerramechSystems::Register),
-                    pre_step.in_set(TerramechSystems::PreStep),
-                    post_step.in_set(TerramechSystems::PostStep),
-                ),
-            );
+        let plugin =
+            Terramech::with_settings(self.settings).expect("the plugin's settings were validated");
+        app.insert_resource(TerramechState {
+            plugin,
+            ..TerramechState::default()
+        })
+        .init_asset::<SoilAsset>()
+        .init_asset_loader::<SoilAssetLoader>()
+        .add_systems(Startup, check_setup);
+        follow_rapier(app);
     }
+
+    /// bevy_rapier3d added after this plugin is found here, once every
+    /// plugin is built (`App::run` calls this; an app stepped with
+    /// `update()` alone must add bevy_rapier3d first).
+    fn finish(&self, app: &mut App) {
+        if app.world().resource::<TerramechSetup>().0.is_err() {
+            follow_rapier(app);
+        }
+    }
+}
+
+/// Adds the plugin's systems to bevy_rapier3d's schedule, if it has one
+/// yet, and records the outcome.
+fn follow_rapier(app: &mut App) {
+    let found = rapier_schedule(app);
+    if let Ok(schedule) = found {
+        add_systems(app, schedule);
+    }
+    app.insert_resource(TerramechSetup(found));
+}
+
+/// At startup, once the user's `TimestepMode` is in place: stops the app
+/// with the set-up's error, if any.
+fn check_setup(
+    mut setup: ResMut<TerramechSetup>,
+    state: Res<TerramechState>,
+    mode: Option<Res<TimestepMode>>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    if let Ok(schedule) = setup.0 {
+        let stepping = state.plugin.settings().stepping;
+        if let Err(e) = check_stepping(stepping, schedule, mode.map(|m| *m)) {
+            setup.0 = Err(e);
+        }
+    }
+    if let Err(e) = &setup.0 {
+        error!("{e}");
+        exit.write(AppExit::from_code(2));
+    }
+}
+
+fn setup_ok(setup: Res<TerramechSetup>) -> bool {
+    setup.0.is_ok()
+}
+
+/// The schedule that holds bevy_rapier3d's step sets.
+fn rapier_schedule(app: &App) -> Result<InternedScheduleLabel, TerramechSetupError> {
+    let schedules = app.world().resource::<Schedules>();
+    let found: Vec<InternedScheduleLabel> = schedules
+        .iter()
+        .filter(|(_, s)| {
+            let sets = &s.graph().system_sets;
+            sets.contains(PhysicsSet::SyncBackend)
+                && sets.contains(PhysicsSet::StepSimulation)
+                && sets.contains(PhysicsSet::Writeback)
+        })
+        .map(|(_, s)| s.label())
+        .collect();
+    match found.as_slice() {
+        [] => Err(TerramechSetupError::NoRapierPlugin),
+        [one] => Ok(*one),
+        many => Err(TerramechSetupError::AmbiguousSchedule(many.len())),
+    }
+}
+
+/// Whether bevy_rapier3d's `mode` in `schedule` gives one Rapier step per
+/// run, as the pre-step needs, and `stepping` can be honoured there.
+fn check_stepping(
+    stepping: SteppingStrategy,
+    schedule: InternedScheduleLabel,
+    mode: Option<TimestepMode>,
+) -> Result<(), TerramechSetupError> {
+    let mode = mode.unwrap_or_default();
+    let several = || Err(TerramechSetupError::SeveralStepsPerRun(format!("{mode:?}")));
+    let fixed = match mode {
+        TimestepMode::Interpolated { .. } => return several(),
+        TimestepMode::Fixed { substeps, .. } | TimestepMode::Variable { substeps, .. }
+            if substeps > 1 =>
+        {
+            return several();
+        }
+        TimestepMode::Fixed { .. } => true,
+        TimestepMode::Variable { .. } => false,
+    };
+    let split = matches!(stepping, SteppingStrategy::SplitSteps { steps } if steps > 1);
+    if split && !(fixed && schedule == FixedUpdate.intern()) {
+        return Err(TerramechSetupError::SplitStepsNeedFixedSchedule);
+    }
+    Ok(())
+}
+
+fn add_systems(app: &mut App, schedule: InternedScheduleLabel) {
+    app.configure_sets(
+        schedule,
+        (
+            TerramechSystems::Register
+                .after(PhysicsSet::SyncBackend)
+                .before(PhysicsSet::StepSimulation)
+                .run_if(setup_ok),
+            TerramechSystems::PreStep
+                .after(TerramechSystems::Register)
+                .before(PhysicsSet::StepSimulation)
+                .run_if(setup_ok),
+            TerramechSystems::PostStep
+                .after(PhysicsSet::StepSimulation)
+                .before(PhysicsSet::Writeback)
+                .run_if(setup_ok),
+        ),
+    )
+    .add_systems(
+        schedule,
+        (
+            (apply_stepping, register_soils, register_wheels)
+                .chain()
+                .in_set(TerramechSystems::Register),
+            pre_step.in_set(TerramechSystems::PreStep),
+            post_step.in_set(TerramechSystems::PostStep),
+        ),
+    );
 }
 
 /// Applies the stepping strategy to the Rapier context once it exists.
@@ -256,25 +390,19 @@ fn apply_stepping(
     let Ok(mut ctx) = context.single_mut() else {
         return;
     };
+    let stepping = state.plugin.settings().stepping;
     let params = &mut ctx.simulation.integration_parameters;
-    match state.plugin.settings.stepping {
-        SteppingStrategy::SingleSubstep => {
-            params.num_solver_iterations = 1;
-            params.num_internal_pgs_iterations = params.num_internal_pgs_iterations.max(4);
-        }
-        SteppingStrategy::SplitSteps { steps } => {
-            let steps = steps.max(1) as f32;
-            params.num_solver_iterations = 1;
-            if let TimestepMode::Fixed { dt, substeps } = *mode {
-                *mode = TimestepMode::Fixed {
-                    dt: dt / steps,
-                    substeps,
-                };
-                let period = fixed.timestep().as_secs_f64() / f64::from(steps);
-                fixed.set_timestep_seconds(period);
-            }
-        }
-        SteppingStrategy::Unchanged => {}
+    *params = stepping.rapier_parameters(params);
+    let steps = stepping.steps_per_call();
+    if steps > 1
+        && let TimestepMode::Fixed { dt, substeps } = *mode
+    {
+        *mode = TimestepMode::Fixed {
+            dt: dt / steps as f32,
+            substeps,
+        };
+        let period = fixed.timestep().as_secs_f64() / f64::from(steps);
+        fixed.set_timestep_seconds(period);
     }
     *done = true;
 }
@@ -366,7 +494,8 @@ fn register_wheels(
     }
 }
 
-/// The integration parameters of the coming Rapier step.
+/// The integration parameters of the coming Rapier step, as bevy_rapier3d
+/// sets them.
 fn step_parameters(
     params: &IntegrationParameters,
     mode: &TimestepMode,
@@ -374,14 +503,12 @@ fn step_parameters(
 ) -> IntegrationParameters {
     let mut params = *params;
     params.dt = match *mode {
-        TimestepMode::Fixed { dt, substeps } | TimestepMode::Interpolated { dt, substeps, .. } => {
-            dt / substeps.max(1) as f32
-        }
         TimestepMode::Variable {
-            max_dt,
-            time_scale,
-            substeps,
-        } => (time.delta_secs() * time_scale).min(max_dt) / substeps.max(1) as f32,
+            max_dt, time_scale, ..
+        } => (time.delta_secs() * time_scale).min(max_dt),
+        // Interpolated never runs the plugin's systems: the setup check
+        // stops the app.
+        TimestepMode::Fixed { dt, .. } | TimestepMode::Interpolated { dt, .. } => dt,
     };
     params
 }

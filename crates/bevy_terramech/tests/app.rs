@@ -1,6 +1,8 @@
 //! The plugin in a Bevy app with MinimalPlugins and a manual time step, no
 //! window: a wheel sinks into soil, rests rigidly on a rock that is not
-//! soil, and the user's own hooks still run.
+//! soil, and the user's own hooks still run; the plugin follows
+//! bevy_rapier3d into whichever schedule and timestep mode it steps with,
+//! or stops the app saying what to change.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
@@ -10,8 +12,10 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_rapier3d::prelude::*;
 use bevy_terramech::{
-    ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechHooks, TerramechPlugin,
+    BevyTerramechHooks, ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechPlugin,
+    TerramechSetup, TerramechSetupError,
 };
+use rapier_terramech::{ReactionComponent, SteppingStrategy};
 use terramech::{Model, Preset, Wheel};
 
 #[derive(Resource, Default)]
@@ -40,7 +44,7 @@ fn app() -> App {
         MinimalPlugins,
         AssetPlugin::default(),
         TransformPlugin,
-        RapierPhysicsPlugin::<TerramechHooks<CountingHooks>>::default().in_fixed_schedule(),
+        RapierPhysicsPlugin::<BevyTerramechHooks<CountingHooks>>::default().in_fixed_schedule(),
         TerramechPlugin::default(),
     ))
     .init_resource::<Calls>()
@@ -207,4 +211,200 @@ fn changing_the_soil_model_and_the_wheel_mode_takes_effect() {
         app.update();
     }
     assert_eq!(enabled_joints(&mut app), 0);
+}
+
+/// Where bevy_rapier3d steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Schedule {
+    PostUpdate,
+    FixedUpdate,
+}
+
+/// A windowless app with bevy_rapier3d in `schedule` with `mode`, the soil
+/// plugin with `stepping`, the sand box and one wheel resting on it.
+fn app_in(schedule: Schedule, mode: TimestepMode, stepping: SteppingStrategy) -> (App, Entity) {
+    let rapier = RapierPhysicsPlugin::<BevyTerramechHooks>::default();
+    let rapier = match schedule {
+        Schedule::PostUpdate => rapier,
+        Schedule::FixedUpdate => rapier.in_fixed_schedule(),
+    };
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        rapier,
+        TerramechPlugin::with_stepping(stepping).unwrap(),
+    ))
+    .insert_resource(mode)
+    .insert_resource(Time::<Fixed>::from_seconds(f64::from(DT)))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+        f64::from(DT),
+    )));
+    spawn_sand(app.world_mut());
+    let wheel = wheel(app.world_mut(), 0.0);
+    (app, wheel)
+}
+
+/// The normal force on a wheel resting on sand for 4 s, against its weight.
+fn assert_carries_its_weight(schedule: Schedule, mode: TimestepMode) {
+    let (mut app, wheel) = app_in(schedule, mode, SteppingStrategy::SingleSubstep);
+    for _ in 0..240 {
+        app.update();
+    }
+    assert!(app.should_exit().is_none(), "{schedule:?} {mode:?}");
+    let t = app.world().get::<SoilWheelTelemetry>(wheel).unwrap().0;
+    let normal = t.component(ReactionComponent::Normal).applied;
+    assert!(
+        t.in_contact && (normal - M * 9.81).abs() < 0.02 * M * 9.81,
+        "{schedule:?} {mode:?}: normal {normal} N against {} N",
+        M * 9.81
+    );
+}
+
+const FIXED: TimestepMode = TimestepMode::Fixed {
+    dt: DT,
+    substeps: 1,
+};
+const VARIABLE: TimestepMode = TimestepMode::Variable {
+    max_dt: DT,
+    time_scale: 1.0,
+    substeps: 1,
+};
+const INTERPOLATED: TimestepMode = TimestepMode::Interpolated {
+    dt: DT,
+    time_scale: 1.0,
+    substeps: 1,
+};
+
+#[test]
+fn in_post_update_with_a_fixed_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::PostUpdate, FIXED);
+}
+
+#[test]
+fn in_post_update_with_a_variable_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::PostUpdate, VARIABLE);
+}
+
+#[test]
+fn in_fixed_update_with_a_fixed_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::FixedUpdate, FIXED);
+}
+
+#[test]
+fn in_fixed_update_with_a_variable_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::FixedUpdate, VARIABLE);
+}
+
+/// The app stops at its first update with exit code 2 and `error`.
+fn assert_stops(
+    schedule: Schedule,
+    mode: TimestepMode,
+    stepping: SteppingStrategy,
+    error: fn(&TerramechSetupError) -> bool,
+) {
+    let (mut app, _) = app_in(schedule, mode, stepping);
+    app.update();
+    assert_eq!(app.should_exit(), Some(AppExit::from_code(2)));
+    let setup = app.world().resource::<TerramechSetup>().0.clone();
+    let e = setup.expect_err("the set-up is refused");
+    assert!(error(&e), "{e}");
+    assert!(e.to_string().starts_with("bevy_terramech: "), "{e}");
+}
+
+#[test]
+fn an_interpolated_timestep_stops_the_app_saying_what_to_change() {
+    for schedule in [Schedule::PostUpdate, Schedule::FixedUpdate] {
+        assert_stops(
+            schedule,
+            INTERPOLATED,
+            SteppingStrategy::SingleSubstep,
+            |e| {
+                matches!(e, TerramechSetupError::SeveralStepsPerRun(_))
+                    && e.to_string()
+                        .contains("TimestepMode::Fixed { dt, substeps: 1 }")
+            },
+        );
+    }
+}
+
+#[test]
+fn bevy_rapier_substeps_stop_the_app_saying_what_to_change() {
+    let mode = TimestepMode::Fixed {
+        dt: DT,
+        substeps: 4,
+    };
+    assert_stops(
+        Schedule::FixedUpdate,
+        mode,
+        SteppingStrategy::SingleSubstep,
+        |e| matches!(e, TerramechSetupError::SeveralStepsPerRun(_)),
+    );
+}
+
+#[test]
+fn split_steps_outside_the_fixed_schedule_stop_the_app() {
+    let split = SteppingStrategy::SplitSteps { steps: 4 };
+    assert_stops(Schedule::PostUpdate, FIXED, split, |e| {
+        *e == TerramechSetupError::SplitStepsNeedFixedSchedule
+    });
+    assert_stops(Schedule::FixedUpdate, VARIABLE, split, |e| {
+        *e == TerramechSetupError::SplitStepsNeedFixedSchedule
+    });
+}
+
+#[test]
+fn invalid_settings_are_a_typed_error() {
+    let e = TerramechPlugin::with_stepping(SteppingStrategy::SplitSteps { steps: 0 })
+        .err()
+        .expect("0 steps are refused");
+    assert!(e.to_string().contains("steps = 0"), "{e}");
+}
+
+/// bevy_rapier3d added after the soil plugin: found once the app finishes
+/// building its plugins (as `App::run` does).
+#[test]
+fn bevy_rapier_added_after_the_plugin_is_followed_once_plugins_finish() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        TerramechPlugin::default(),
+        RapierPhysicsPlugin::<BevyTerramechHooks>::default(),
+    ))
+    .insert_resource(FIXED)
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+        f64::from(DT),
+    )));
+    spawn_sand(app.world_mut());
+    let wheel = wheel(app.world_mut(), 0.0);
+    app.finish();
+    app.cleanup();
+    for _ in 0..240 {
+        app.update();
+    }
+    assert_eq!(app.should_exit(), None);
+    let t = app.world().get::<SoilWheelTelemetry>(wheel).unwrap().0;
+    let normal = t.component(ReactionComponent::Normal).applied;
+    assert!(
+        (normal - M * 9.81).abs() < 0.02 * M * 9.81,
+        "normal {normal} N"
+    );
+}
+
+#[test]
+fn without_bevy_rapier_the_app_stops_saying_what_to_add() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TerramechPlugin::default(),
+    ));
+    app.finish();
+    app.update();
+    assert_eq!(app.should_exit(), Some(AppExit::from_code(2)));
+    let setup = app.world().resource::<TerramechSetup>().0.clone();
+    assert_eq!(setup, Err(TerramechSetupError::NoRapierPlugin));
 }

@@ -54,7 +54,7 @@ static FONT: Once = Once::new();
 
 fn register_font() {
     FONT.call_once(|| {
-        let bytes = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+        let bytes = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
         // The font is shipped with the crate and known to parse.
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
     });

@@ -4,11 +4,34 @@
 
 use std::path::Path;
 
-use bevy::prelude::Resource;
 use rapier3d::prelude::{
     ColliderBuilder, ColliderHandle, ColliderSet, HeightFieldFlags, Pose, Rotation, SharedShape,
     Vector,
 };
+
+/// The workspace's `assets/` folder.
+pub fn assets_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
+}
+
+/// The demo's two soil regions: firm for z < 0, loose for z >= 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SoilRegion {
+    /// Firm ground, `assets/soils/firm.soil.toml`.
+    Firm,
+    /// Loose sand, `assets/soils/loose.soil.toml`.
+    Loose,
+}
+
+impl SoilRegion {
+    /// The soil file under `assets/`.
+    pub fn asset_path(self) -> &'static str {
+        match self {
+            SoilRegion::Firm => "soils/firm.soil.toml",
+            SoilRegion::Loose => "soils/loose.soil.toml",
+        }
+    }
+}
 
 /// Terrain extent along x \[m\] (the heightmap's width).
 pub const TERRAIN_X: f32 = 160.0;
@@ -17,7 +40,7 @@ pub const TERRAIN_Z: f32 = 80.0;
 /// Height of a white heightmap pixel \[m\].
 pub const TERRAIN_HEIGHT: f32 = 10.0;
 /// The heightmap's heights \[m\], row-major by z then x.
-#[derive(Resource, Debug, Clone)]
+#[derive(Debug, Clone)]
 pub struct Heightmap {
     /// Samples along x.
     pub nx: usize,

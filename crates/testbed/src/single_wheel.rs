@@ -2,7 +2,7 @@
 //! acceleration test of 4.1 and the steady-state test of 4.2 on the
 //! [`Rig`], sampled every step.
 
-use rapier_terramech::{ApplicationMode, Component, Regularization};
+use rapier_terramech::{ApplicationMode, ReactionComponent, Regularization};
 use terramech::steady::{Actuation, SingleWheelSteadyState, single_wheel_steady_state};
 use terramech::{Decomposition, Model, SteadyError, Support, Wheel};
 
@@ -139,9 +139,9 @@ pub struct Sample {
     pub slip: f32,
     /// Sinkage \[m\].
     pub sinkage: f32,
-    /// Desired value per [`Component`] \[N or N m\].
+    /// Desired value per [`ReactionComponent`] \[N or N m\].
     pub desired: [f32; 5],
-    /// Applied value per [`Component`] \[N or N m\].
+    /// Applied value per [`ReactionComponent`] \[N or N m\].
     pub applied: [f32; 5],
 }
 
@@ -205,8 +205,8 @@ pub fn run(case: &Case) -> Run {
             omega: rig.omega(),
             slip: t.slip,
             sinkage: t.sinkage,
-            desired: Component::ALL.map(|c| t.component(c).desired),
-            applied: Component::ALL.map(|c| t.component(c).applied),
+            desired: ReactionComponent::ALL.map(|c| t.component(c).desired),
+            applied: ReactionComponent::ALL.map(|c| t.component(c).applied),
         };
         let values = [sample.vx, sample.vz, sample.omega, rig.height()];
         if !values.iter().all(|v| v.is_finite()) || rig.height() < 0.0 {

@@ -2,7 +2,9 @@
 //! the planar motion (v_x, v_z, omega_y) on flat soil whose surface is
 //! z = 0, with the paper's masses and inertia.
 
-use rapier_terramech::{SteppingStrategy, Terramech, WheelBuilder, WheelHandle, WheelTelemetry};
+use rapier_terramech::{
+    SteppingStrategy, Terramech, TerramechSettings, WheelBuilder, WheelHandle, WheelTelemetry,
+};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
 
@@ -50,10 +52,10 @@ impl Rig {
         height: f32,
     ) -> Self {
         let mut world = SoilWorld::new(dt, true);
-        let ground = world.colliders.insert(
+        let ground = world.physics.colliders.insert(
             ColliderBuilder::cuboid(5000.0, 5.0, 1.0).translation(Vector::new(0.0, 0.0, -1.0)),
         );
-        let body = world.bodies.insert(
+        let body = world.physics.bodies.insert(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(0.0, 0.0, height))
                 .enabled_translations(true, false, true)
@@ -66,19 +68,21 @@ impl Rig {
                     Vector::new(1.0, INERTIA, 1.0),
                 )),
         );
-        let wheel_collider = world.colliders.insert_with_parent(
+        let wheel_collider = world.physics.colliders.insert_with_parent(
             ColliderBuilder::ball(RADIUS).density(0.0),
             body,
-            &mut world.bodies,
+            &mut world.physics.bodies,
         );
         let wheel = builder(WheelBuilder::new(wheel_collider, RADIUS, WIDTH))
             .build()
             .expect("the rig's wheel parameters are valid");
         let plugin = world.plugin.as_mut().expect("the rig has the plugin");
         plugin.soils.insert(ground, model);
-        let wheel = plugin
-            .wheels
-            .insert(wheel, &mut world.colliders, &mut world.bodies);
+        let wheel = plugin.wheels.insert(
+            wheel,
+            &mut world.physics.colliders,
+            &mut world.physics.bodies,
+        );
         Self {
             world,
             body,
@@ -91,7 +95,14 @@ impl Rig {
 
     /// Sets the plugin's stepping strategy.
     pub fn strategy(mut self, stepping: SteppingStrategy) -> Self {
-        self.plugin_mut().settings.stepping = stepping;
+        let plugin = self.plugin_mut();
+        let settings = TerramechSettings {
+            stepping,
+            ..plugin.settings()
+        };
+        plugin
+            .set_settings(settings)
+            .expect("the rig's strategies are valid");
         self
     }
 
@@ -113,53 +124,39 @@ impl Rig {
     /// One step with T_a and F_p applied and `hooks` as the user's hooks.
     pub fn step_with_hooks(&mut self, hooks: &dyn PhysicsHooks) {
         let w = &mut self.world;
-        let b = &mut w.bodies[self.body];
+        let b = &mut w.physics.bodies[self.body];
         b.reset_forces(false);
         b.reset_torques(false);
         b.add_torque(Vector::Y * self.torque, true);
         let direction = if b.linvel().x < 0.0 { -1.0 } else { 1.0 };
         b.add_force(Vector::X * (-self.pull * direction), true);
         let plugin = w.plugin.as_mut().expect("the rig has the plugin");
-        plugin.step(
-            &mut w.pipeline,
-            w.gravity,
-            &w.params,
-            &mut w.islands,
-            &mut w.broad_phase,
-            &mut w.narrow_phase,
-            &mut w.bodies,
-            &mut w.colliders,
-            &mut w.impulse_joints,
-            &mut w.multibody_joints,
-            &mut w.ccd,
-            hooks,
-            &(),
-        );
+        plugin.step_world(&mut w.physics, hooks, &());
     }
 
     /// v_x \[m/s\].
     pub fn vx(&self) -> f32 {
-        self.world.bodies[self.body].linvel().x
+        self.world.physics.bodies[self.body].linvel().x
     }
 
     /// v_z \[m/s\].
     pub fn vz(&self) -> f32 {
-        self.world.bodies[self.body].linvel().z
+        self.world.physics.bodies[self.body].linvel().z
     }
 
     /// omega_y \[rad/s\].
     pub fn omega(&self) -> f32 {
-        self.world.bodies[self.body].angvel().y
+        self.world.physics.bodies[self.body].angvel().y
     }
 
     /// Height of the wheel centre \[m\].
     pub fn height(&self) -> f32 {
-        self.world.bodies[self.body].translation().z
+        self.world.physics.bodies[self.body].translation().z
     }
 
     /// Sets v_x \[m/s\] and omega_y \[rad/s\], v_z = 0.
     pub fn set_velocity(&mut self, vx: f32, omega: f32) {
-        let b = &mut self.world.bodies[self.body];
+        let b = &mut self.world.physics.bodies[self.body];
         b.set_linvel(Vector::new(vx, 0.0, 0.0), true);
         b.set_angvel(Vector::new(0.0, omega, 0.0), true);
     }

@@ -160,9 +160,9 @@ impl Rover {
         Self::spawn(
             &RoverSpec::default(),
             pose,
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.impulse_joints,
+            &mut world.physics.bodies,
+            &mut world.physics.colliders,
+            &mut world.physics.impulse_joints,
             soil,
         )
     }

@@ -1,7 +1,7 @@
 //! The rover demo's world in Bevy: a heightfield terrain from a heightmap
 //! image with a firm and a loose soil region and a 15 degree ramp, and the
-//! four-wheel rover of [`crate::rover::RoverSpec`] driven by wheel torques.
-//! Shared by the `rover` example and its headless tests. Bevy is y up; the
+//! four-wheel rover of [`RoverSpec`] driven by wheel torques. Shared by the
+//! `rover` and `soak` examples and the headless rover tests. Bevy is y up; the
 //! rover starts heading +x.
 
 use bevy::prelude::*;
@@ -9,8 +9,14 @@ use bevy_rapier3d::prelude::*;
 use bevy_terramech::{ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechState};
 use rapier_terramech::{ApplicationMode, Regularization};
 
-use crate::rover::RoverSpec;
-pub use crate::terrain::{Heightmap, TERRAIN_HEIGHT, TERRAIN_X, TERRAIN_Z};
+pub use testbed::rover::RoverSpec;
+pub use testbed::terrain::{
+    Heightmap, SoilRegion, TERRAIN_HEIGHT, TERRAIN_X, TERRAIN_Z, assets_dir,
+};
+
+/// The demo's heightmap as a Bevy resource.
+#[derive(Resource, Debug, Clone, Deref)]
+pub struct Terrain(pub Heightmap);
 
 /// The ramp climbs from x = 20 m to x = 50 m at 15 degrees.
 pub const RAMP_START_X: f32 = 20.0;
@@ -19,25 +25,6 @@ pub const RAMP_START_X: f32 = 20.0;
 /// rover keeps a rover's pace.
 pub fn motor() -> terramech::steady::Actuation {
     terramech::steady::Actuation::new(250.0, 8.0, 12.0).expect("the motor law is valid")
-}
-
-/// The two soil regions: firm for z < 0, loose for z >= 0.
-#[derive(Component, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SoilRegion {
-    /// Firm ground, `assets/soils/firm.soil.toml`.
-    Firm,
-    /// Loose sand, `assets/soils/loose.soil.toml`.
-    Loose,
-}
-
-impl SoilRegion {
-    /// The soil file under `assets/`.
-    pub fn asset_path(self) -> &'static str {
-        match self {
-            SoilRegion::Firm => "soils/firm.soil.toml",
-            SoilRegion::Loose => "soils/loose.soil.toml",
-        }
-    }
 }
 
 /// The heights of `rows` (z indices) of `heightmap` as a heightfield
@@ -196,7 +183,6 @@ pub fn spawn_terrain(
                     Friction::coefficient(0.8),
                     Transform::from_translation(centre),
                     SoilCollider::from_asset(asset_server.load(region.asset_path()), model),
-                    region,
                 ))
                 .id();
             (entity, region, mesh)
@@ -359,7 +345,9 @@ pub fn measure(
     metrics.max_speed = metrics.max_speed.max(velocity.linear.length());
     for t in &wheels {
         let t = &t.0;
-        let normal = t.component(rapier_terramech::Component::Normal).applied;
+        let normal = t
+            .component(rapier_terramech::ReactionComponent::Normal)
+            .applied;
         metrics.finite &= t.sinkage.is_finite() && normal.is_finite();
         if t.in_contact {
             metrics.max_sinkage = metrics.max_sinkage.max(t.sinkage);
@@ -421,9 +409,11 @@ pub fn soils_ready(state: &TerramechState) -> bool {
 /// the metrics.
 pub fn add_rover_physics(app: &mut App, dt: f32) {
     app.add_plugins((
-        RapierPhysicsPlugin::<bevy_terramech::TerramechHooks>::default().in_fixed_schedule(),
-        bevy_terramech::TerramechPlugin::default()
-            .with_stepping(rapier_terramech::SteppingStrategy::SplitSteps { steps: 4 }),
+        RapierPhysicsPlugin::<bevy_terramech::BevyTerramechHooks>::default().in_fixed_schedule(),
+        bevy_terramech::TerramechPlugin::with_stepping(
+            rapier_terramech::SteppingStrategy::SplitSteps { steps: 4 },
+        )
+        .expect("4 split steps are valid"),
     ))
     .insert_resource(TimestepMode::Fixed { dt, substeps: 1 })
     .insert_resource(Time::<Fixed>::from_seconds(f64::from(dt)))
@@ -437,11 +427,6 @@ pub fn add_rover_physics(app: &mut App, dt: f32) {
     .add_systems(FixedUpdate, measure.after(PhysicsSet::Writeback));
 }
 
-/// The workspace's `assets/` folder.
-pub fn assets_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
-}
-
 /// Bevy's asset plugin reading from [`assets_dir`].
 pub fn asset_plugin() -> AssetPlugin {
     AssetPlugin {
@@ -452,7 +437,7 @@ pub fn asset_plugin() -> AssetPlugin {
 
 fn spawn_headless_world(
     mut commands: Commands,
-    heightmap: Res<Heightmap>,
+    heightmap: Res<Terrain>,
     asset_server: Res<AssetServer>,
     setup: Res<RoverSetup>,
 ) {
@@ -471,7 +456,7 @@ pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<
             std::time::Duration::from_secs_f32(dt),
         ))
         .insert_resource(setup)
-        .insert_resource(heightmap)
+        .insert_resource(Terrain(heightmap))
         .add_systems(Startup, spawn_headless_world);
     add_rover_physics(&mut app, dt);
     for _ in 0..1200 {

@@ -1,8 +1,81 @@
-//! Where a wheel touches soil: sinkage and the contact frame, from a direct
-//! query at the current poses (the narrow phase's manifolds are one step
-//! stale when the pre-step reads them).
+//! Stage 1, the contact query: where a wheel touches soil, its sinkage and
+//! contact frame, from a direct query at the current poses (the narrow
+//! phase's manifolds are one step stale when the pre-step reads them).
 
 use rapier3d::prelude::*;
+use terramech::Model;
+
+use crate::soil::SoilSet;
+use crate::wheel::Wheel;
+
+/// A distance from the wheel centre to the soil surface below this fraction
+/// of the radius gives no usable normal (the centre is on the surface).
+const MIN_CENTRE_DISTANCE: f32 = 1e-6;
+
+/// An axle within asin(1e-3), 0.06 degrees, of the soil normal has no
+/// rolling direction that f32 resolves reliably.
+const MIN_HEADING_LENGTH: f32 = 1e-3;
+
+/// A wheel on its deepest soil at the step's start.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WheelContact {
+    /// The wheel's body (dynamic and enabled).
+    pub body: RigidBodyHandle,
+    /// The wheel centre \[m\].
+    pub centre_ws: Vector,
+    /// Where and how deep it touches.
+    pub frame: ContactFrame,
+    /// The soil's model.
+    pub model: Model,
+}
+
+/// The wheel's contact with the soil it sinks deepest into, among the soil
+/// colliders the broad phase pairs it with; None when the wheel is not on a
+/// dynamic, enabled body, has a non-finite pose, or touches no soil.
+pub(crate) fn query(
+    wheel: &Wheel,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    narrow_phase: &NarrowPhase,
+    soils: &SoilSet,
+) -> Option<WheelContact> {
+    let collider = colliders.get(wheel.collider)?;
+    let body_handle = collider.parent()?;
+    let body = bodies.get(body_handle)?;
+    if !body.is_dynamic() || !body.is_enabled() {
+        return None;
+    }
+    let centre_ws = collider_pose_ws(collider, bodies).translation;
+    let axle_ws = body.position().rotation * wheel.axle_local;
+    if !centre_ws.is_finite() || !axle_ws.is_finite() {
+        return None;
+    }
+    let radius = wheel.radius();
+    let mut best: Option<(ContactFrame, Model)> = None;
+    for pair in narrow_phase.contact_pairs_with(wheel.collider) {
+        let other = if pair.collider1 == wheel.collider {
+            pair.collider2
+        } else {
+            pair.collider1
+        };
+        let (Some(model), Some(soil_collider)) = (soils.get(other), colliders.get(other)) else {
+            continue;
+        };
+        let pose = collider_pose_ws(soil_collider, bodies);
+        if let Some(frame) = contact_with(other, soil_collider, &pose, centre_ws, axle_ws, radius)
+            && best.as_ref().is_none_or(|(b, _)| frame.sinkage > b.sinkage)
+        {
+            best = Some((frame, *model));
+        }
+    }
+    let (frame, model) = best?;
+    Some(WheelContact {
+        body: body_handle,
+        centre_ws,
+        frame,
+        model,
+    })
+}
 
 /// A wheel's contact with one soil collider.
 #[derive(Debug, Clone, Copy)]
@@ -46,7 +119,7 @@ pub(crate) fn contact_with(
         .project_point_with_max_dist(pose_ws, centre_ws, false, radius)?;
     let offset = centre_ws - projection.point;
     let distance = offset.length();
-    if !distance.is_finite() || distance < 1e-6 * radius {
+    if !distance.is_finite() || distance < MIN_CENTRE_DISTANCE * radius {
         return None;
     }
     let (normal_ws, depth) = if projection.is_inside {
@@ -62,7 +135,7 @@ pub(crate) fn contact_with(
     // An axle along the normal (a wheel lying flat) has no rolling direction;
     // any tangent keeps the soil carrying it rather than letting it fall
     // through.
-    let forward_ws = if length < 1e-3 {
+    let forward_ws = if length < MIN_HEADING_LENGTH {
         normal_ws.any_orthonormal_vector()
     } else {
         forward / length

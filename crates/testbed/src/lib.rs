@@ -1,7 +1,9 @@
-//! Helpers shared by the workspace's examples and tests: command-line
-//! failure, PNG plots and the four-wheel rover. Not a public API.
+//! What the workspace's examples, tests and benchmarks share, free of Bevy:
+//! one-line command-line failures, PNG plots, the paper's single-wheel rig
+//! and its runs, the four-wheel rover in plain Rapier, the demo terrain and
+//! a Rapier world stepped through the plugin. Not a public API
+//! (`publish = false`).
 
-pub mod bevy_rover;
 pub mod plot;
 pub mod rig;
 pub mod rover;

@@ -1,0 +1,383 @@
+//! The per-step work, as stages that run in this order for every wheel
+//! before each Rapier step:
+//!
+//! 1. [`query`]: the contact query, the wheel's deepest soil, its sinkage
+//!    and contact frame at the current poses;
+//! 2. [`state`]: the wheel's velocities against the soil, and the mass it
+//!    carries;
+//! 3. [`evaluate`]: slip and the soil model's reaction;
+//! 4. [`rows`]: the bounded rows (implicit) or forces (explicit), from plain
+//!    numbers;
+//! 5. [`joints`]: the rows written into the wheel's joints ([`forces`] adds
+//!    the offsets and explicit forces);
+//! 6. [`report`]: the telemetry, completed after the step with what the
+//!    solver applied.
+
+mod evaluate;
+mod forces;
+mod joints;
+mod query;
+mod report;
+mod rows;
+mod state;
+
+use std::time::Instant;
+
+use rapier3d::prelude::*;
+
+pub(crate) use joints::WheelJoints;
+pub(crate) use rows::Row;
+
+use crate::TerramechError;
+use crate::hooks::TerramechHooks;
+use crate::settings::{StepTimings, TerramechSettings};
+use crate::soil::SoilSet;
+use crate::telemetry::{ReactionComponent, WheelTelemetry};
+use crate::wheel::{ApplicationMode, Wheel, WheelSet};
+use forces::{ForcePair, SavedForces};
+
+/// The plugin: soils, wheels and the per-step work.
+#[derive(Debug, Clone, Default)]
+pub struct Terramech {
+    /// The soil colliders.
+    pub soils: SoilSet,
+    /// The wheels.
+    pub wheels: WheelSet,
+    settings: TerramechSettings,
+    anchor: Option<RigidBodyHandle>,
+    saved: Vec<SavedForces>,
+    timings: StepTimings,
+}
+
+/// What the pre-step's stages share for one Rapier step.
+struct StepContext<'a> {
+    soils: &'a SoilSet,
+    settings: TerramechSettings,
+    substep_dt: f32,
+}
+
+impl Terramech {
+    /// An empty plugin with default settings.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty plugin with `settings`, or the first setting out of range.
+    pub fn with_settings(settings: TerramechSettings) -> Result<Self, TerramechError> {
+        Ok(Self {
+            settings: settings.validate()?,
+            ..Self::default()
+        })
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> TerramechSettings {
+        self.settings
+    }
+
+    /// Replaces the settings from the next step on; an invalid setting is
+    /// rejected and the old settings stay.
+    pub fn set_settings(&mut self, settings: TerramechSettings) -> Result<(), TerramechError> {
+        self.settings = settings.validate()?;
+        Ok(())
+    }
+
+    /// The fixed body the plugin creates to anchor the joints of wheels on
+    /// soil colliders that have no body, once one is needed.
+    pub fn anchor_body(&self) -> Option<RigidBodyHandle> {
+        self.anchor
+    }
+
+    /// Where the last [`Terramech::step`] spent its time.
+    pub fn timings(&self) -> StepTimings {
+        self.timings
+    }
+
+    /// Whether the collider pair (`a`, `b`) is a wheel on soil, whose rigid
+    /// response the plugin's hooks remove: for engines that wrap hooks
+    /// their own way.
+    pub fn is_wheel_soil_pair(&self, a: ColliderHandle, b: ColliderHandle) -> bool {
+        crate::hooks::is_wheel_soil_pair(&self.soils, &self.wheels, a, b)
+    }
+
+    /// Hooks to pass to Rapier's `PhysicsPipeline::step` when stepping
+    /// yourself with [`Terramech::pre_step`] and [`Terramech::post_step`].
+    pub fn hooks<'a, H: PhysicsHooks + ?Sized>(&'a self, user: &'a H) -> TerramechHooks<'a, H> {
+        TerramechHooks::new(&self.soils, &self.wheels, user)
+    }
+
+    /// Steps `world` by its `integration_parameters.dt` with the configured
+    /// [`SteppingStrategy`](crate::SteppingStrategy), `hooks` (yours, or
+    /// `&()`) wrapped in the plugin's: the call that replaces
+    /// `world.step_with_events(hooks, events)`.
+    pub fn step_world(
+        &mut self,
+        world: &mut PhysicsWorld,
+        hooks: &dyn PhysicsHooks,
+        events: &dyn EventHandler,
+    ) {
+        self.step(
+            &mut world.physics_pipeline,
+            world.gravity,
+            &world.integration_parameters,
+            &mut world.islands,
+            &mut world.broad_phase,
+            &mut world.narrow_phase,
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.impulse_joints,
+            &mut world.multibody_joints,
+            &mut world.ccd_solver,
+            hooks,
+            events,
+        );
+    }
+
+    /// Steps the world by `integration_parameters.dt` with the configured
+    /// [`SteppingStrategy`](crate::SteppingStrategy); the arguments are those
+    /// of Rapier's `PhysicsPipeline::step`, with the user's hooks wrapped.
+    /// For a world in Rapier's `PhysicsWorld`, [`Terramech::step_world`]
+    /// is the short form.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        gravity: Vector,
+        integration_parameters: &IntegrationParameters,
+        islands: &mut IslandManager,
+        broad_phase: &mut BroadPhaseBvh,
+        narrow_phase: &mut NarrowPhase,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+        impulse_joints: &mut ImpulseJointSet,
+        multibody_joints: &mut MultibodyJointSet,
+        ccd_solver: &mut CCDSolver,
+        hooks: &dyn PhysicsHooks,
+        events: &dyn EventHandler,
+    ) {
+        let stepping = self.settings.stepping;
+        let params = stepping.rapier_parameters(integration_parameters);
+        let mut timings = StepTimings::default();
+        for _ in 0..stepping.steps_per_call() {
+            let start = Instant::now();
+            self.pre_step(&params, bodies, colliders, narrow_phase, impulse_joints);
+            let pre_step_end = Instant::now();
+            let wrapped = TerramechHooks::new(&self.soils, &self.wheels, hooks);
+            pipeline.step(
+                gravity,
+                &params,
+                islands,
+                broad_phase,
+                narrow_phase,
+                bodies,
+                colliders,
+                impulse_joints,
+                multibody_joints,
+                ccd_solver,
+                &wrapped,
+                events,
+            );
+            let rapier_end = Instant::now();
+            self.post_step(&params, bodies, impulse_joints);
+            timings.pre_step += pre_step_end - start;
+            timings.rapier += rapier_end - pre_step_end;
+            timings.post_step += rapier_end.elapsed();
+        }
+        self.timings = timings;
+    }
+
+    /// Before one Rapier step with `params`: runs the stages for every
+    /// awake wheel and writes the rows (implicit) or the forces (explicit).
+    /// Pair it with [`Terramech::post_step`] after the step.
+    pub fn pre_step(
+        &mut self,
+        params: &IntegrationParameters,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        narrow_phase: &NarrowPhase,
+        impulse_joints: &mut ImpulseJointSet,
+    ) {
+        self.saved.clear();
+        // A step of no time (a Bevy app's first frame) moves nothing, and
+        // the rows' impulses would divide by zero.
+        let Some(substep_dt) = substep_dt(params) else {
+            return;
+        };
+        let Self {
+            soils,
+            wheels,
+            anchor,
+            saved,
+            settings,
+            ..
+        } = self;
+        let context = StepContext {
+            soils,
+            settings: *settings,
+            substep_dt,
+        };
+        for wheel in wheels.iter_mut() {
+            // A sleeping wheel is not integrated: its rows, forces and
+            // telemetry stay as they were when it fell asleep.
+            let sleeping = colliders
+                .get(wheel.collider)
+                .and_then(|c| c.parent())
+                .and_then(|h| bodies.get(h))
+                .is_some_and(|b| b.is_sleeping());
+            if !sleeping {
+                let world = WheelWorld {
+                    bodies: &mut *bodies,
+                    colliders,
+                    narrow_phase,
+                    impulse_joints: &mut *impulse_joints,
+                    anchor: &mut *anchor,
+                    saved: &mut *saved,
+                };
+                pre_step_wheel(wheel, &context, world);
+            }
+        }
+    }
+
+    /// After the Rapier step: restores the bodies' user forces and reads the
+    /// forces the solver applied into each wheel's telemetry.
+    pub fn post_step(
+        &mut self,
+        params: &IntegrationParameters,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &ImpulseJointSet,
+    ) {
+        forces::restore(&mut self.saved, bodies);
+        let Some(substep_dt) = substep_dt(params) else {
+            return;
+        };
+        for wheel in self.wheels.iter_mut() {
+            if !wheel.telemetry.in_contact {
+                continue;
+            }
+            match (wheel.mode, wheel.joints) {
+                (ApplicationMode::Implicit, Some(joints)) => {
+                    let along_axes =
+                        joints::applied(joints, &wheel.rows, impulse_joints, substep_dt);
+                    report::record_applied(&mut wheel.telemetry, along_axes);
+                }
+                _ => report::record_explicit(&mut wheel.telemetry),
+            }
+        }
+    }
+}
+
+/// The solver substep of a Rapier step with `params` \[s\], through which
+/// motor impulses and force bounds convert; None unless it is > 0.
+fn substep_dt(params: &IntegrationParameters) -> Option<f32> {
+    let dt = params.dt / params.num_solver_iterations.max(1) as f32;
+    (dt > 0.0).then_some(dt)
+}
+
+/// The parts of the world one wheel's pre-step touches.
+struct WheelWorld<'a> {
+    bodies: &'a mut RigidBodySet,
+    colliders: &'a ColliderSet,
+    narrow_phase: &'a NarrowPhase,
+    impulse_joints: &'a mut ImpulseJointSet,
+    anchor: &'a mut Option<RigidBodyHandle>,
+    saved: &'a mut Vec<SavedForces>,
+}
+
+/// The stages for one awake wheel.
+fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorld<'_>) {
+    let WheelWorld {
+        bodies,
+        colliders,
+        narrow_phase,
+        impulse_joints,
+        anchor,
+        saved,
+    } = world;
+    let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
+    let found =
+        contact.and_then(|c| Some((c, state::read(&c, bodies, colliders, impulse_joints)?)));
+    let Some((contact, kinematics)) = found else {
+        joints::disable(wheel, impulse_joints);
+        wheel.telemetry = WheelTelemetry::default();
+        return;
+    };
+    let terrain_body = match colliders.get(contact.frame.soil).and_then(|c| c.parent()) {
+        Some(body) => body,
+        None => *anchor.get_or_insert_with(|| bodies.insert(RigidBodyBuilder::fixed())),
+    };
+    let settings = &context.settings;
+    let inputs = evaluate::Inputs {
+        model: &contact.model,
+        geometry: &wheel.geometry,
+        mode: wheel.mode,
+        regularization: wheel.regularization,
+        sinkage: contact.frame.sinkage,
+        kinematics,
+        slip_speed_floor: settings.slip_speed_floor,
+        substep_dt: context.substep_dt,
+    };
+    let Some(evaluation) = evaluate::evaluate(&inputs) else {
+        joints::disable(wheel, impulse_joints);
+        wheel.telemetry = WheelTelemetry {
+            clamped: true,
+            ..WheelTelemetry::default()
+        };
+        return;
+    };
+    let floors = rows::SpeedFloors {
+        slip: settings.slip_speed_floor,
+        regularization: settings.regularization_speed_floor,
+    };
+    let rows = rows::rows(
+        &evaluation,
+        &kinematics,
+        wheel.mode,
+        wheel.regularization,
+        floors,
+        context.substep_dt,
+    );
+    wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
+    wheel.rows = rows.rows;
+    let pair = ForcePair {
+        wheel_body: contact.body,
+        terrain_body,
+    };
+    match wheel.mode {
+        ApplicationMode::Implicit => {
+            let joints = joints::ensure(wheel, contact.body, terrain_body, impulse_joints);
+            joints::write(&contact, &rows.rows, joints, bodies, impulse_joints);
+            let offset = rows.rows[ReactionComponent::Normal as usize].split().0;
+            let normal_force = contact.frame.normal_ws * offset;
+            forces::apply(
+                saved,
+                bodies,
+                pair,
+                normal_force,
+                contact.centre_ws,
+                Vector::ZERO,
+            );
+        }
+        ApplicationMode::Explicit { .. } => {
+            joints::disable(wheel, impulse_joints);
+            apply_explicit(&contact, &rows.explicit, pair, bodies, saved);
+        }
+    }
+}
+
+/// The explicit form's forces: normal and compaction at the centre with the
+/// residual torque, traction and lateral at the contact point.
+fn apply_explicit(
+    contact: &query::WheelContact,
+    e: &rows::ExplicitForces,
+    pair: ForcePair,
+    bodies: &mut RigidBodySet,
+    saved: &mut Vec<SavedForces>,
+) {
+    let c = &contact.frame;
+    let centre_force = c.normal_ws * e.normal - c.forward_ws * e.compaction;
+    let spin_axis_ws = state::spin_axis_ws(contact);
+    let torque = -spin_axis_ws * e.residual_torque;
+    forces::apply(saved, bodies, pair, centre_force, contact.centre_ws, torque);
+    let rim_force = c.forward_ws * e.traction + c.lateral_ws * e.lateral;
+    forces::apply(saved, bodies, pair, rim_force, c.point_ws, Vector::ZERO);
+}

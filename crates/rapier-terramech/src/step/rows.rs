@@ -1,0 +1,457 @@
+//! Stage 4, the rows: the bounded velocity constraints of the implicit form
+//! (the paper's eqs. 13-17) and the forces of the explicit one (eq. 11),
+//! from the evaluation and the wheel's kinematics alone, so that this stage
+//! is tested with plain numbers.
+
+use super::evaluate::Evaluation;
+use super::state::Kinematics;
+use crate::telemetry::ReactionComponent;
+use crate::wheel::{ApplicationMode, Regularization};
+
+/// The acceleration \[m/s^2\] the capped normal row can hold the carried
+/// mass at, beyond stopping its approach within one substep: 4 g, since
+/// 2 g stalled the demo rover where its ramp meets the plain.
+const NORMAL_CAP_ACCELERATION: f32 = 4.0 * 9.81;
+
+/// A wheel at rest holds its full lateral capacity (it parks on a side
+/// slope); the hold fades linearly from one slip speed floor to this many,
+/// so a wheel that starts to roll loses it continuously.
+const LATERAL_HOLD_FADE_END: f64 = 2.0;
+
+/// One bounded velocity row along its joint axis: the force on the wheel
+/// along the axis is -damping (u - target) clamped to [lower, upper], or a
+/// hard u = target when damping is 0.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Row {
+    pub lower: f32,
+    pub upper: f32,
+    pub damping: f32,
+    pub target: f32,
+}
+
+impl Row {
+    /// A hard row bounded by +-|bound| (the paper's non-regularized row).
+    pub fn hard_symmetric(bound: f32) -> Self {
+        Self {
+            lower: -bound.abs(),
+            upper: bound.abs(),
+            ..Self::default()
+        }
+    }
+
+    /// The paper's regularized row: bounds at the full-slip force, damping
+    /// lambda_D / |u^k|, with |u^k| held at `speed_floor` or above.
+    pub fn regularized(desired: f32, full_slip: f32, u: f32, speed_floor: f32) -> Self {
+        let bound = full_slip.abs().max(desired.abs());
+        Self {
+            lower: -bound,
+            upper: bound,
+            damping: desired.abs() / u.abs().max(speed_floor),
+            target: 0.0,
+        }
+    }
+
+    /// Symmetric motor half-range and the offset force that makes
+    /// [lower, upper] exact: joint warm-starting is off by default, so each
+    /// substep starts the motor at zero and the offset is the mid-point.
+    pub fn split(&self) -> (f32, f32) {
+        (
+            0.5 * (self.lower + self.upper),
+            0.5 * (self.upper - self.lower),
+        )
+    }
+}
+
+/// The forces of the explicit form, in the telemetry's sign convention.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct ExplicitForces {
+    pub normal: f32,
+    pub traction: f32,
+    pub compaction: f32,
+    pub residual_torque: f32,
+    pub lateral: f32,
+}
+
+/// The speed floors of the settings \[m/s\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SpeedFloors {
+    pub slip: f32,
+    pub regularization: f32,
+}
+
+/// Stage 4's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Rows {
+    /// Indexed by [`ReactionComponent`], each along its joint axis.
+    pub rows: [Row; 5],
+    /// The explicit forces (zero for an implicit wheel).
+    pub explicit: ExplicitForces,
+    /// The lateral force the shear law gives \[N\], along normal x heading.
+    pub lateral_desired: f32,
+}
+
+/// The lateral row's force and bound \[N\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lateral {
+    force: f64,
+    bound: f64,
+}
+
+/// The rows (and explicit forces) of one wheel.
+pub(crate) fn rows(
+    e: &Evaluation,
+    k: &Kinematics,
+    mode: ApplicationMode,
+    reg: Regularization,
+    floors: SpeedFloors,
+    substep_dt: f32,
+) -> Rows {
+    let normal = capped_normal(e.normal_row, k, substep_dt);
+    let row = |regularized: bool, desired: f64, full: f64, u: f32| {
+        if regularized {
+            Row::regularized(desired as f32, full as f32, u, floors.regularization)
+        } else {
+            Row::hard_symmetric(desired as f32)
+        }
+    };
+    let lateral = lateral(e, k, floors.slip);
+    let (d, f) = (&e.desired, &e.full_slip);
+    let mut rows = [Row::default(); 5];
+    rows[ReactionComponent::Normal as usize] = normal;
+    rows[ReactionComponent::Traction as usize] =
+        row(reg.traction, d.traction, f.traction, k.u_traction);
+    rows[ReactionComponent::Compaction as usize] =
+        row(reg.compaction, d.compaction, f.compaction, k.u_forward);
+    rows[ReactionComponent::ResidualTorque as usize] = row(
+        reg.residual_torque,
+        d.residual_torque,
+        f.residual_torque,
+        k.spin,
+    );
+    rows[ReactionComponent::Lateral as usize] = Row::hard_symmetric(lateral.bound as f32);
+    let explicit = match mode {
+        ApplicationMode::Explicit { damping_ratio } => {
+            explicit_forces(e, k, damping_ratio, lateral.bound, floors.slip)
+        }
+        ApplicationMode::Implicit => ExplicitForces::default(),
+    };
+    Rows {
+        rows,
+        explicit,
+        lateral_desired: -(lateral.force * f64::from(k.u_lateral.signum())) as f32,
+    }
+}
+
+/// The normal row held to what the step needs.
+///
+/// The offset that makes [0, F_n] exact must be cancelled by the motor
+/// within the solve's few iterations, so a bound far above the force the
+/// step uses (a nearly rigid soil bears meganewtons) leaves a residual that
+/// launches the wheel. The bound is held to what stops the carried mass
+/// within one substep and holds it at [`NORMAL_CAP_ACCELERATION`]: where
+/// that is less than F_n the soil yields a little further this step, and
+/// the approach speed raises the bound for the next.
+fn capped_normal(mut row: Row, k: &Kinematics, substep_dt: f32) -> Row {
+    let cap = k.supported_mass * (k.u_normal.abs() / substep_dt + NORMAL_CAP_ACCELERATION);
+    row.upper = row.upper.min(cap);
+    // The regularized normal row's target moves the offset's mid-point into
+    // the damping law: with the offset c applied as a force the motor must
+    // give -D (u - u_R) - c = -D (u - (u_R - c / D)).
+    let (offset, _) = row.split();
+    if row.damping > 0.0 {
+        row.target -= offset / row.damping;
+    }
+    row
+}
+
+/// Lateral: Janosi-Hanamoto shear along the lateral shear displacement
+/// j_y = r (1 - i)(theta_f - theta) tan(beta) (Ishigami et al. 2007,
+/// J. Field Robotics 24(3)), averaged over the arc, with the patch's shear
+/// strength as its limit. A spinning wheel (i -> 1) loses lateral grip,
+/// which lets skid steering turn; a wheel at rest holds its full capacity,
+/// which parks it on a side slope.
+fn lateral(e: &Evaluation, k: &Kinematics, slip_speed_floor: f32) -> Lateral {
+    let floor = f64::from(slip_speed_floor);
+    let tan_beta = f64::from(k.u_lateral).abs() / f64::from(k.u_forward).abs().max(floor);
+    let j_max = e.arc * (1.0 - e.slip.ratio) * tan_beta;
+    let rim_speed = f64::from(k.rim_speed());
+    let moving = f64::from(k.u_forward).abs().max(rim_speed.abs());
+    let hold = (LATERAL_HOLD_FADE_END - moving / floor).clamp(0.0, 1.0);
+    let sheared = mean_shear_fraction(j_max / e.shear_k);
+    Lateral {
+        force: e.lateral_capacity * sheared,
+        bound: e.lateral_capacity * sheared.max(hold),
+    }
+}
+
+/// The mean of 1 - exp(-s) over s in [0, x]: Janosi-Hanamoto shear averaged
+/// over a shear displacement growing linearly from 0 to x K along the arc.
+fn mean_shear_fraction(x: f64) -> f64 {
+    // Below 1e-6 the closed form loses digits to cancellation, and the
+    // series' first term x/2 is within x/3 < 4e-7 of it (relative).
+    if x < 1e-6 {
+        0.5 * x
+    } else {
+        1.0 + (-x).exp_m1() / x
+    }
+}
+
+fn explicit_forces(
+    e: &Evaluation,
+    k: &Kinematics,
+    damping_ratio: f32,
+    lateral_bound: f64,
+    slip_speed_floor: f32,
+) -> ExplicitForces {
+    let damping = f64::from(damping_ratio) * e.tangent_stiffness.max(0.0);
+    let floor = f64::from(slip_speed_floor);
+    let d = &e.desired;
+    ExplicitForces {
+        normal: (d.normal - damping * f64::from(k.u_normal)).max(0.0) as f32,
+        traction: d.traction as f32,
+        compaction: d.compaction as f32,
+        residual_torque: d.residual_torque as f32,
+        lateral: -(lateral_bound * (f64::from(k.u_rim_lateral) / floor).clamp(-1.0, 1.0)) as f32,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use terramech::{GroundReaction, Slip};
+
+    use super::*;
+
+    const FLOORS: SpeedFloors = SpeedFloors {
+        slip: 0.05,
+        regularization: 0.01,
+    };
+
+    fn evaluation(normal: f64) -> Evaluation {
+        Evaluation {
+            slip: Slip {
+                ratio: 0.0,
+                direction: 1.0,
+            },
+            slip_angle: 0.0,
+            clamped: false,
+            desired: GroundReaction {
+                normal,
+                traction: 300.0,
+                compaction: 120.0,
+                residual_torque: 4.0,
+            },
+            full_slip: GroundReaction {
+                normal,
+                traction: 900.0,
+                compaction: 150.0,
+                residual_torque: 9.0,
+            },
+            normal_row: Row {
+                lower: 0.0,
+                upper: normal as f32,
+                ..Row::default()
+            },
+            lateral_capacity: 800.0,
+            mobility_number: None,
+            tangent_stiffness: 2.0e5,
+            arc: 0.1,
+            shear_k: 0.02,
+        }
+    }
+
+    fn at(u_forward: f32, rim_speed: f32) -> Kinematics {
+        Kinematics {
+            u_forward,
+            u_traction: u_forward - rim_speed,
+            supported_mass: 100.0,
+            ..Kinematics::default()
+        }
+    }
+
+    #[test]
+    fn the_offset_makes_asymmetric_bounds_exact() {
+        let row = Row {
+            lower: 0.0,
+            upper: 10.0,
+            ..Row::default()
+        };
+        let (offset, half) = row.split();
+        assert_eq!((offset - half, offset + half), (row.lower, row.upper));
+    }
+
+    #[test]
+    fn the_normal_bound_is_capped_by_the_carried_mass() {
+        let mut k = at(0.0, 0.0);
+        k.u_normal = -1.0;
+        let dt = 0.01;
+        let soft = rows(
+            &evaluation(500.0),
+            &k,
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            dt,
+        );
+        assert_eq!(soft.rows[0].upper, 500.0);
+        let rigid = rows(
+            &evaluation(1e7),
+            &k,
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            dt,
+        );
+        let cap = 100.0 * (1.0 / dt + 4.0 * 9.81);
+        assert!(
+            (rigid.rows[0].upper - cap).abs() < 1e-3 * cap,
+            "{:?}",
+            rigid.rows[0]
+        );
+        assert_eq!(rigid.rows[0].lower, 0.0);
+    }
+
+    #[test]
+    fn hard_rows_are_bounded_by_the_desired_values() {
+        let r = rows(
+            &evaluation(500.0),
+            &at(1.0, 1.2),
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        for (component, bound) in [(1, 300.0), (2, 120.0), (3, 4.0)] {
+            assert_eq!(r.rows[component], Row::hard_symmetric(bound), "{component}");
+        }
+    }
+
+    #[test]
+    fn regularized_rows_follow_eq_17() {
+        let k = at(2.0, 2.5);
+        let r = rows(
+            &evaluation(500.0),
+            &k,
+            ApplicationMode::Implicit,
+            Regularization::ALL,
+            FLOORS,
+            0.004,
+        );
+        let traction = r.rows[ReactionComponent::Traction as usize];
+        assert_eq!((traction.lower, traction.upper), (-900.0, 900.0));
+        // d = lambda_D / |u|, u the contact point's speed (-0.5 m/s).
+        assert!((traction.damping - 300.0 / 0.5).abs() < 1e-3);
+        let compaction = r.rows[ReactionComponent::Compaction as usize];
+        assert!((compaction.damping - 120.0 / 2.0).abs() < 1e-4);
+        // At rest the damping stops growing at the floor.
+        let rest = rows(
+            &evaluation(500.0),
+            &at(0.0, 0.0),
+            ApplicationMode::Implicit,
+            Regularization::ALL,
+            FLOORS,
+            0.004,
+        );
+        assert!((rest.rows[1].damping - 300.0 / FLOORS.regularization).abs() < 1e-1);
+    }
+
+    #[test]
+    fn a_wheel_at_rest_holds_its_lateral_capacity_and_a_rolling_one_shears() {
+        let rest = rows(
+            &evaluation(500.0),
+            &at(0.0, 0.0),
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        assert_eq!(rest.rows[ReactionComponent::Lateral as usize].upper, 800.0);
+        // Rolling at 1 m/s without slip, sideways at 0.1 m/s: beta = atan 0.1.
+        let mut k = at(1.0, 1.0);
+        k.u_lateral = 0.1;
+        let rolling = rows(
+            &evaluation(500.0),
+            &k,
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        // j grows linearly to j_max = arc tan(beta) = 0.01 m over the arc;
+        // the mean of 1 - exp(-j/K), by the midpoint rule in the test.
+        let (j_max, shear_k, n) = (0.1 * 0.1, 0.02, 100_000);
+        let mean: f64 = (0..n)
+            .map(|m| 1.0 - (-(m as f64 + 0.5) / n as f64 * j_max / shear_k).exp())
+            .sum::<f64>()
+            / n as f64;
+        let bound = rolling.rows[ReactionComponent::Lateral as usize].upper;
+        assert!(
+            (f64::from(bound) - 800.0 * mean).abs() < 1e-3,
+            "{bound} vs {}",
+            800.0 * mean
+        );
+        // The lateral force opposes the sideways motion.
+        assert!(rolling.lateral_desired < 0.0);
+        assert!((f64::from(rolling.lateral_desired) + 800.0 * mean).abs() < 1e-3);
+    }
+
+    #[test]
+    fn explicit_forces_damp_the_normal_and_oppose_sideways_rim_speed() {
+        let mut k = at(1.0, 1.0);
+        k.u_normal = -0.1;
+        k.u_lateral = 0.1;
+        k.u_rim_lateral = 0.5;
+        let r = rows(
+            &evaluation(500.0),
+            &k,
+            ApplicationMode::Explicit { damping_ratio: 0.1 },
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        // F = F_n - eta k v_n = 500 + 0.1 * 2e5 * 0.1.
+        assert!(
+            (r.explicit.normal - 2500.0).abs() < 1e-2,
+            "{:?}",
+            r.explicit
+        );
+        assert_eq!(r.explicit.traction, 300.0);
+        // Sliding sideways faster than the slip speed floor: the full
+        // lateral bound, against the sliding.
+        let bound = r.rows[ReactionComponent::Lateral as usize].upper;
+        assert!(
+            bound > 0.0 && r.explicit.lateral == -bound,
+            "{:?}",
+            r.explicit
+        );
+        let implicit = rows(
+            &evaluation(500.0),
+            &k,
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        assert_eq!(implicit.explicit, ExplicitForces::default());
+    }
+
+    #[test]
+    fn a_spring_normal_row_shifts_its_target_by_the_offset() {
+        let mut e = evaluation(500.0);
+        e.normal_row = Row {
+            lower: 0.0,
+            upper: 1000.0,
+            damping: 50.0,
+            target: 0.2,
+        };
+        let r = rows(
+            &e,
+            &at(0.0, 0.0),
+            ApplicationMode::Implicit,
+            Regularization::default(),
+            FLOORS,
+            0.004,
+        );
+        // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.
+        assert!((r.rows[0].target - (0.2 - 500.0 / 50.0)).abs() < 1e-5);
+    }
+}

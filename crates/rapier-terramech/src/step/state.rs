@@ -1,0 +1,103 @@
+//! Stage 2, the wheel state: the velocities the rows constrain, relative to
+//! the soil's body, and the mass the wheel carries.
+
+use rapier3d::prelude::*;
+
+use super::query::WheelContact;
+
+/// The wheel's motion against its soil at the step's start, in the contact
+/// frame: plain numbers, so the stages after this one need no Rapier set.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Kinematics {
+    /// Velocity of the centre along the normal, forward and lateral
+    /// directions \[m/s\].
+    pub u_normal: f32,
+    pub u_forward: f32,
+    pub u_lateral: f32,
+    /// Velocity of the contact point along forward and lateral \[m/s\].
+    pub u_traction: f32,
+    pub u_rim_lateral: f32,
+    /// Spin about the spin axis \[rad/s\], forward positive.
+    pub spin: f32,
+    /// The mass the wheel carries \[kg\]: its body's, and each dynamic body
+    /// jointed to it shared equally among that body's dynamic joints (a
+    /// chassis on four wheels puts a quarter on each).
+    pub supported_mass: f32,
+}
+
+impl Kinematics {
+    /// The rim speed r omega \[m/s\]: the centre's speed less the contact
+    /// point's.
+    pub fn rim_speed(&self) -> f32 {
+        self.u_forward - self.u_traction
+    }
+}
+
+/// The spin axis of a contact: normal x forward, perpendicular to the
+/// normal, about which forward spin is positive.
+pub(crate) fn spin_axis_ws(contact: &WheelContact) -> Vector {
+    contact.frame.normal_ws.cross(contact.frame.forward_ws)
+}
+
+/// The wheel's kinematics on `contact`; None when a value is not finite.
+pub(crate) fn read(
+    contact: &WheelContact,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    impulse_joints: &ImpulseJointSet,
+) -> Option<Kinematics> {
+    let body = bodies.get(contact.body)?;
+    let terrain = colliders
+        .get(contact.frame.soil)
+        .and_then(|c| c.parent())
+        .and_then(|h| bodies.get(h));
+    let relative = |p: Vector| {
+        body.velocity_at_point(p) - terrain.map_or(Vector::ZERO, |t| t.velocity_at_point(p))
+    };
+    let omega = body.angvel() - terrain.map_or(Vector::ZERO, |t| t.angvel());
+    let frame = &contact.frame;
+    let v_centre = relative(contact.centre_ws);
+    let v_point = relative(frame.point_ws);
+    let state = Kinematics {
+        u_normal: v_centre.dot(frame.normal_ws),
+        u_forward: v_centre.dot(frame.forward_ws),
+        u_lateral: v_centre.dot(frame.lateral_ws),
+        u_traction: v_point.dot(frame.forward_ws),
+        u_rim_lateral: v_point.dot(frame.lateral_ws),
+        spin: omega.dot(spin_axis_ws(contact)),
+        supported_mass: body.mass() + carried_mass(contact.body, bodies, impulse_joints),
+    };
+    let values = [
+        state.u_normal,
+        state.u_forward,
+        state.u_lateral,
+        state.u_traction,
+        state.u_rim_lateral,
+        state.spin,
+        state.supported_mass,
+    ];
+    values.iter().all(|v| v.is_finite()).then_some(state)
+}
+
+/// The mass of the dynamic bodies jointed to `wheel_body`, each shared
+/// equally among its own dynamic joints.
+fn carried_mass(
+    wheel_body: RigidBodyHandle,
+    bodies: &RigidBodySet,
+    impulse_joints: &ImpulseJointSet,
+) -> f32 {
+    let dynamic_neighbours = |of: RigidBodyHandle| {
+        impulse_joints
+            .attached_joints(of)
+            .filter_map(move |(b1, b2, _, _)| {
+                let other = if b1 == of { b2 } else { b1 };
+                bodies
+                    .get(other)
+                    .filter(|b| b.is_dynamic())
+                    .map(|b| (other, b))
+            })
+    };
+    dynamic_neighbours(wheel_body)
+        .map(|(other, b)| b.mass() / dynamic_neighbours(other).count().max(1) as f32)
+        .sum()
+}
