@@ -105,46 +105,58 @@ fn rover_upside_down_comes_to_rest() {
 }
 
 #[test]
-fn wheel_buried_to_the_axle_and_deeper_is_clamped_and_reported() {
-    for depth in [1.01 * RADIUS, 1.5 * RADIUS, 2.5 * RADIUS] {
-        // The centre `depth - r` below the surface: sinkage `depth`.
-        let mut rig = Rig::new(
-            testbed::rig::wong_reece(),
-            |w| w,
-            1.0 / 60.0,
-            RADIUS - depth,
+fn wheel_buried_just_past_its_axle_is_clamped_and_reported() {
+    assert_buried_wheel_is_clamped_or_out_of_reach(1.01 * RADIUS);
+}
+
+#[test]
+fn wheel_buried_to_one_and_a_half_radii_is_clamped_and_reported() {
+    assert_buried_wheel_is_clamped_or_out_of_reach(1.5 * RADIUS);
+}
+
+#[test]
+fn wheel_buried_out_of_the_searchs_reach_has_no_contact() {
+    assert_buried_wheel_is_clamped_or_out_of_reach(2.5 * RADIUS);
+}
+
+fn assert_buried_wheel_is_clamped_or_out_of_reach(depth: f32) {
+    // The centre `depth - r` below the surface: sinkage `depth`.
+    let mut rig = Rig::new(
+        testbed::rig::wong_reece(),
+        |w| w,
+        1.0 / 60.0,
+        RADIUS - depth,
+    );
+    rig.torque = 100.0;
+    for _ in 0..120 {
+        rig.step();
+        assert_sane(&rig.world, &format!("buried {depth} m"));
+    }
+    let t = rig.telemetry();
+    if depth <= 2.0 * RADIUS {
+        assert!(t.in_contact && t.clamped, "depth {depth}: {t:?}");
+        // The model is held at the axle: the desired normal is F_n(r).
+        let at_axle = testbed::rig::wong_reece()
+            .point(
+                &terramech::Wheel::paper(),
+                terramech::Support::Sinkage(f64::from(RADIUS)),
+                f64::from(t.slip),
+            )
+            .unwrap()
+            .fz as f32;
+        let desired = t.component(ReactionComponent::Normal).desired;
+        assert!(
+            (desired - at_axle).abs() <= 1e-3 * at_axle,
+            "depth {depth}: desired normal {desired} vs F_n(r) {at_axle}"
         );
-        rig.torque = 100.0;
-        for _ in 0..120 {
-            rig.step();
-            assert_sane(&rig.world, &format!("buried {depth} m"));
-        }
-        let t = rig.telemetry();
-        if depth <= 2.0 * RADIUS {
-            assert!(t.in_contact && t.clamped, "depth {depth}: {t:?}");
-            // The model is held at the axle: the desired normal is F_n(r).
-            let at_axle = testbed::rig::wong_reece()
-                .point(
-                    &terramech::Wheel::paper(),
-                    terramech::Support::Sinkage(f64::from(RADIUS)),
-                    f64::from(t.slip),
-                )
-                .unwrap()
-                .fz as f32;
-            let desired = t.component(ReactionComponent::Normal).desired;
-            assert!(
-                (desired - at_axle).abs() <= 1e-3 * at_axle,
-                "depth {depth}: desired normal {desired} vs F_n(r) {at_axle}"
-            );
-            // Yield-only soil: the buried wheel neither sinks further nor
-            // pops out.
-            let vz = rig.world.physics.bodies[rig.body].linvel().z;
-            assert!(vz.abs() < 0.01, "depth {depth}: v_z {vz}");
-        } else {
-            // Out of reach of the search (the centre more than r below the
-            // surface): no soil contact, and nothing non-finite.
-            assert!(!t.in_contact, "depth {depth}: {t:?}");
-        }
+        // Yield-only soil: the buried wheel neither sinks further nor
+        // pops out.
+        let vz = rig.world.physics.bodies[rig.body].linvel().z;
+        assert!(vz.abs() < 0.01, "depth {depth}: v_z {vz}");
+    } else {
+        // Out of reach of the search (the centre more than r below the
+        // surface): no soil contact, and nothing non-finite.
+        assert!(!t.in_contact, "depth {depth}: {t:?}");
     }
 }
 
@@ -258,18 +270,35 @@ fn rover_at_50_m_per_s_slows_down_without_blowing_up() {
 }
 
 #[test]
-fn rover_settles_at_every_timestep_from_0_1_ms_to_50_ms() {
-    for dt in [1e-4, 1e-3, 1.0 / 60.0, 0.05] {
-        let (mut world, rover) = rover_on(Preset::DrySand, Pose::IDENTITY, dt);
-        let steps = (3.0 / dt) as usize;
-        run(&mut world, &rover, 0.0, steps, &format!("dt {dt}"));
-        let normal = total_normal(&world);
-        let weight = rover_weight();
-        assert!(
-            (normal - weight).abs() < 0.05 * weight,
-            "dt {dt}: soil carries {normal} N of {weight} N"
-        );
-    }
+fn rover_settles_at_a_0_1_ms_timestep() {
+    assert_rover_settles(1e-4);
+}
+
+#[test]
+fn rover_settles_at_a_1_ms_timestep() {
+    assert_rover_settles(1e-3);
+}
+
+#[test]
+fn rover_settles_at_a_60_hz_timestep() {
+    assert_rover_settles(1.0 / 60.0);
+}
+
+#[test]
+fn rover_settles_at_a_50_ms_timestep() {
+    assert_rover_settles(0.05);
+}
+
+fn assert_rover_settles(dt: f32) {
+    let (mut world, rover) = rover_on(Preset::DrySand, Pose::IDENTITY, dt);
+    let steps = (3.0 / dt) as usize;
+    run(&mut world, &rover, 0.0, steps, &format!("dt {dt}"));
+    let normal = total_normal(&world);
+    let weight = rover_weight();
+    assert!(
+        (normal - weight).abs() < 0.05 * weight,
+        "dt {dt}: soil carries {normal} N of {weight} N"
+    );
 }
 
 #[test]
@@ -332,18 +361,30 @@ fn nearly_rigid_soil_carries_the_rover_at_almost_no_sinkage() {
 }
 
 #[test]
-fn zero_and_huge_torques_keep_the_rover_finite() {
-    for torque in [0.0, 1e6, -1e6] {
-        let (mut world, rover) = rover_on(Preset::DrySand, Pose::IDENTITY, 1.0 / 60.0);
-        run(&mut world, &rover, torque, 180, &format!("torque {torque}"));
-        let plugin = world.plugin.as_ref().unwrap();
-        for (_, wheel) in plugin.wheels.iter() {
-            let slip = wheel.telemetry().slip;
-            assert!((-1.0..=1.0).contains(&slip), "torque {torque}: slip {slip}");
-        }
-        if torque == 0.0 {
-            let v = world.physics.bodies[rover.chassis].linvel().length();
-            assert!(v < 0.01, "an undriven rover moves at {v} m/s");
-        }
+fn zero_torque_keeps_the_rover_finite_and_at_rest() {
+    assert_torque_keeps_the_rover_finite(0.0);
+}
+
+#[test]
+fn a_huge_forward_torque_keeps_the_rover_finite() {
+    assert_torque_keeps_the_rover_finite(1e6);
+}
+
+#[test]
+fn a_huge_reverse_torque_keeps_the_rover_finite() {
+    assert_torque_keeps_the_rover_finite(-1e6);
+}
+
+fn assert_torque_keeps_the_rover_finite(torque: f32) {
+    let (mut world, rover) = rover_on(Preset::DrySand, Pose::IDENTITY, 1.0 / 60.0);
+    run(&mut world, &rover, torque, 180, &format!("torque {torque}"));
+    let plugin = world.plugin.as_ref().unwrap();
+    for (_, wheel) in plugin.wheels.iter() {
+        let slip = wheel.telemetry().slip;
+        assert!((-1.0..=1.0).contains(&slip), "torque {torque}: slip {slip}");
+    }
+    if torque == 0.0 {
+        let v = world.physics.bodies[rover.chassis].linvel().length();
+        assert!(v < 0.01, "an undriven rover moves at {v} m/s");
     }
 }

@@ -7,7 +7,16 @@ use terramech::{Decomposition, Model, Preset, Wheel};
 use testbed::rig::*;
 
 #[test]
-fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
+fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage_at_1ms() {
+    assert_slow_load_reaches_equilibrium(0.001);
+}
+
+#[test]
+fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage_at_60hz() {
+    assert_slow_load_reaches_equilibrium(1.0 / 60.0);
+}
+
+fn assert_slow_load_reaches_equilibrium(dt: f32) {
     let expected = wong_reece()
         .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
         .unwrap();
@@ -15,62 +24,67 @@ fn slowly_loaded_wheel_sinks_to_the_equilibrium_sinkage() {
     // theta_f passes it, so the wheel starts at rest at that depth instead
     // of falling onto the soil.
     let bearing_depth = RADIUS * (1.0 - 0.2f32.cos());
-    for dt in [0.001, 1.0 / 60.0] {
-        let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS - bearing_depth);
-        // Gravity ramps from 0 to g over 4 s, then holds for 1 s.
-        let steps = (5.0 / dt) as usize;
-        for k in 0..steps {
-            let t = k as f32 * dt;
-            rig.world.physics.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
-            rig.step();
-        }
-        let z = f64::from(rig.telemetry().sinkage);
-        assert!(
-            (z - expected).abs() < 0.01 * expected,
-            "dt {dt}: sinkage {z} vs {expected}"
-        );
-        let normal = rig
-            .telemetry()
-            .component(rapier_terramech::ReactionComponent::Normal)
-            .applied;
-        assert!(
-            (f64::from(normal) - LOAD).abs() < 0.01 * LOAD,
-            "dt {dt}: normal {normal}"
-        );
+    let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS - bearing_depth);
+    // Gravity ramps from 0 to g over 4 s, then holds for 1 s.
+    let steps = (5.0 / dt) as usize;
+    for k in 0..steps {
+        let t = k as f32 * dt;
+        rig.world.physics.gravity = Vector::new(0.0, 0.0, -G * (t / 4.0).min(1.0));
+        rig.step();
     }
+    let z = f64::from(rig.telemetry().sinkage);
+    assert!(
+        (z - expected).abs() < 0.01 * expected,
+        "dt {dt}: sinkage {z} vs {expected}"
+    );
+    let normal = rig
+        .telemetry()
+        .component(rapier_terramech::ReactionComponent::Normal)
+        .applied;
+    assert!(
+        (f64::from(normal) - LOAD).abs() < 0.01 * LOAD,
+        "dt {dt}: normal {normal}"
+    );
 }
 
 #[test]
-fn dropped_wheel_settles_without_oscillation_or_creep() {
-    for dt in [0.001, 1.0 / 60.0] {
-        let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS + 0.05);
-        let mut heights = Vec::new();
-        let mut max_rise = 0.0f32;
-        for _ in 0..(3.0 / dt) as usize {
-            rig.step();
-            if rig.telemetry().in_contact {
-                max_rise = max_rise.max(rig.vz());
-            }
-            heights.push(rig.height());
+fn dropped_wheel_settles_without_oscillation_or_creep_at_1ms() {
+    assert_drop_settles(0.001);
+}
+
+#[test]
+fn dropped_wheel_settles_without_oscillation_or_creep_at_60hz() {
+    assert_drop_settles(1.0 / 60.0);
+}
+
+fn assert_drop_settles(dt: f32) {
+    let mut rig = Rig::new(wong_reece(), |w| w, dt, RADIUS + 0.05);
+    let mut heights = Vec::new();
+    let mut max_rise = 0.0f32;
+    for _ in 0..(3.0 / dt) as usize {
+        rig.step();
+        if rig.telemetry().in_contact {
+            max_rise = max_rise.max(rig.vz());
         }
-        // The soil only yields: the wheel never bounces back up.
-        assert!(max_rise < 1e-3, "dt {dt}: rose at {max_rise} m/s");
-        let last_second = &heights[heights.len() - (1.0 / dt) as usize..];
-        let creep = last_second.first().unwrap() - last_second.last().unwrap();
-        assert!(
-            creep.abs() < 1e-5,
-            "dt {dt}: crept {creep} m in the last second"
-        );
-        let sinkage = f64::from(rig.telemetry().sinkage);
-        let static_z = wong_reece()
-            .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
-            .unwrap();
-        // A drop overshoots the static sinkage, since the soil never springs back.
-        assert!(
-            sinkage > static_z && sinkage < 3.0 * static_z,
-            "dt {dt}: {sinkage} vs static {static_z}"
-        );
+        heights.push(rig.height());
     }
+    // The soil only yields: the wheel never bounces back up.
+    assert!(max_rise < 1e-3, "dt {dt}: rose at {max_rise} m/s");
+    let last_second = &heights[heights.len() - (1.0 / dt) as usize..];
+    let creep = last_second.first().unwrap() - last_second.last().unwrap();
+    assert!(
+        creep.abs() < 1e-5,
+        "dt {dt}: crept {creep} m in the last second"
+    );
+    let sinkage = f64::from(rig.telemetry().sinkage);
+    let static_z = wong_reece()
+        .sinkage_for_load(&Wheel::paper(), LOAD, 0.0)
+        .unwrap();
+    // A drop overshoots the static sinkage, since the soil never springs back.
+    assert!(
+        sinkage > static_z && sinkage < 3.0 * static_z,
+        "dt {dt}: {sinkage} vs static {static_z}"
+    );
 }
 
 #[test]

@@ -163,7 +163,16 @@ fn mlcp_step(h: f64, omega: f64) -> [f64; 3] {
 }
 
 #[test]
-fn slipping_wheel_at_16ms_accelerates_as_the_exact_mlcp_and_the_1ms_run() {
+fn slipping_wheel_at_16ms_with_split_steps_accelerates_as_the_exact_mlcp_and_the_1ms_run() {
+    assert_accelerates_as_the_mlcp(SteppingStrategy::SplitSteps { steps: 4 });
+}
+
+#[test]
+fn slipping_wheel_at_16ms_with_one_substep_accelerates_as_the_exact_mlcp_and_the_1ms_run() {
+    assert_accelerates_as_the_mlcp(SteppingStrategy::SingleSubstep);
+}
+
+fn assert_accelerates_as_the_mlcp(stepping: SteppingStrategy) {
     let h = 1.0 / 60.0;
     let omega = 100.0;
     let exact = mlcp_step(f64::from(h), f64::from(omega));
@@ -175,34 +184,29 @@ fn slipping_wheel_at_16ms_accelerates_as_the_exact_mlcp_and_the_1ms_run() {
     }
     let fine_a = f64::from(fine.vx()) / 0.016;
     let fine_alpha = (f64::from(fine.omega()) - f64::from(omega)) / 0.016;
-    for stepping in [
-        SteppingStrategy::SplitSteps { steps: 4 },
-        SteppingStrategy::SingleSubstep,
-    ] {
-        let mut rig = slipping_rig(h, omega, stepping);
-        rig.step();
-        let a = f64::from(rig.vx()) / f64::from(h);
-        let alpha = (f64::from(rig.omega()) - f64::from(omega)) / f64::from(h);
-        println!(
-            "{stepping:?}: a {a:.4} alpha {alpha:.3}; MLCP a {exact_a:.4} alpha {exact_alpha:.3}; 1 ms a {fine_a:.4} alpha {fine_alpha:.3}"
-        );
-        assert!(
-            (a - exact_a).abs() < 0.01 * exact_a.abs(),
-            "{stepping:?}: a {a} vs MLCP {exact_a}"
-        );
-        assert!(
-            (alpha - exact_alpha).abs() < 0.01 * exact_alpha.abs(),
-            "{stepping:?}: alpha {alpha} vs MLCP {exact_alpha}"
-        );
-        assert!(
-            (a - fine_a).abs() < 0.01 * fine_a.abs(),
-            "{stepping:?}: a {a} vs 1 ms {fine_a}"
-        );
-        assert!(
-            (alpha - fine_alpha).abs() < 0.01 * fine_alpha.abs(),
-            "{stepping:?}: alpha {alpha} vs 1 ms {fine_alpha}"
-        );
-    }
+    let mut rig = slipping_rig(h, omega, stepping);
+    rig.step();
+    let a = f64::from(rig.vx()) / f64::from(h);
+    let alpha = (f64::from(rig.omega()) - f64::from(omega)) / f64::from(h);
+    println!(
+        "{stepping:?}: a {a:.4} alpha {alpha:.3}; MLCP a {exact_a:.4} alpha {exact_alpha:.3}; 1 ms a {fine_a:.4} alpha {fine_alpha:.3}"
+    );
+    assert!(
+        (a - exact_a).abs() < 0.01 * exact_a.abs(),
+        "{stepping:?}: a {a} vs MLCP {exact_a}"
+    );
+    assert!(
+        (alpha - exact_alpha).abs() < 0.01 * exact_alpha.abs(),
+        "{stepping:?}: alpha {alpha} vs MLCP {exact_alpha}"
+    );
+    assert!(
+        (a - fine_a).abs() < 0.01 * fine_a.abs(),
+        "{stepping:?}: a {a} vs 1 ms {fine_a}"
+    );
+    assert!(
+        (alpha - fine_alpha).abs() < 0.01 * fine_alpha.abs(),
+        "{stepping:?}: alpha {alpha} vs 1 ms {fine_alpha}"
+    );
 }
 
 #[test]

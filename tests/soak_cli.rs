@@ -31,7 +31,9 @@ fn three_minutes_of_random_driving_stay_finite() {
         &["finite"],
     );
     assert_eq!(json["finite"], true);
-    assert_eq!(json["simulated_s"].as_f64(), Some(180.0));
+    // 10800 steps of 1/60 s, summed in f32.
+    let simulated = json["simulated_s"].as_f64().unwrap();
+    assert!((simulated - 180.0).abs() < 1e-3, "simulated {simulated} s");
 }
 
 #[test]

@@ -561,3 +561,67 @@ fn post_step(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIXED: TimestepMode = TimestepMode::Fixed {
+        dt: 0.01,
+        substeps: 1,
+    };
+
+    #[test]
+    fn one_rapier_step_per_run_is_accepted_in_either_schedule() {
+        let variable = TimestepMode::Variable {
+            max_dt: 0.02,
+            time_scale: 1.0,
+            substeps: 1,
+        };
+        for schedule in [PostUpdate.intern(), FixedUpdate.intern()] {
+            for mode in [FIXED, variable] {
+                let single = SteppingStrategy::SingleSubstep;
+                assert_eq!(check_stepping(single, schedule, Some(mode)), Ok(()));
+            }
+        }
+        let split = SteppingStrategy::SplitSteps { steps: 4 };
+        assert_eq!(
+            check_stepping(split, FixedUpdate.intern(), Some(FIXED)),
+            Ok(())
+        );
+        assert_eq!(
+            check_stepping(split, PostUpdate.intern(), Some(FIXED)),
+            Err(TerramechSetupError::SplitStepsNeedFixedSchedule)
+        );
+    }
+
+    #[test]
+    fn several_rapier_steps_per_run_are_refused_naming_the_mode() {
+        let substeps = TimestepMode::Fixed {
+            dt: 0.01,
+            substeps: 2,
+        };
+        let e = check_stepping(
+            SteppingStrategy::Unchanged,
+            PostUpdate.intern(),
+            Some(substeps),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("substeps: 2"), "{e}");
+    }
+
+    #[test]
+    fn the_coming_step_takes_bevy_rapiers_dt() {
+        let params = IntegrationParameters::default();
+        let mut time = Time::<()>::default();
+        time.advance_by(std::time::Duration::from_millis(50));
+        assert_eq!(step_parameters(&params, &FIXED, &time).dt, 0.01);
+        let variable = TimestepMode::Variable {
+            max_dt: 0.02,
+            time_scale: 0.5,
+            substeps: 1,
+        };
+        // min(0.05 s x 0.5, 0.02 s).
+        assert_eq!(step_parameters(&params, &variable, &time).dt, 0.02);
+    }
+}

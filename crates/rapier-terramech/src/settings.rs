@@ -3,14 +3,14 @@
 use std::time::Duration;
 
 use rapier3d::prelude::IntegrationParameters;
-use terramech::{Domain, ParamError};
+use terramech::Domain;
 
 use crate::TerramechError;
 
-/// The fewest internal PGS iterations a single-substep solve gets: with one
-/// substep, Rapier's default of 1 leaves a four-wheel chassis on revolute
-/// joints 0.35-0.47 mm apart at 16.7 ms, and 4 holds it (measured when the
-/// strategies were chosen, see `../shared/NOTES.md` of the project).
+/// The fewest internal PGS iterations a single-substep solve gets (Rapier's
+/// default is 1): with one substep at 16.7 ms, 4 held a four-wheel chassis
+/// on revolute joints within 0.35-0.47 mm of its joints (8: 0.03-0.11 mm),
+/// as measured on a prototype before this plugin was written.
 pub const SINGLE_SUBSTEP_MIN_PGS_ITERATIONS: usize = 4;
 
 /// The most Rapier steps [`SteppingStrategy::SplitSteps`] may split one
@@ -135,18 +135,8 @@ impl TerramechSettings {
     /// assert!(no_steps.validate().unwrap_err().to_string().contains("steps = 0"));
     /// ```
     pub fn validate(self) -> Result<Self, TerramechError> {
-        let check = |field, value: f32, unit, expected: Domain| {
-            let value = f64::from(value);
-            if expected.contains(value) {
-                Ok(())
-            } else {
-                Err(ParamError {
-                    field,
-                    value,
-                    unit,
-                    expected,
-                })
-            }
+        let check = |field, value: f32, unit, expected| {
+            terramech::error::check(field, f64::from(value), unit, expected).map(|_| ())
         };
         check(
             "slip_speed_floor",

@@ -102,15 +102,12 @@ impl WheelBuilder {
             return Err(TerramechError::Axle(self.axle.x, self.axle.y, self.axle.z));
         }
         if let ApplicationMode::Explicit { damping_ratio } = self.mode {
-            terramech::Domain::NonNegative
-                .contains(f64::from(damping_ratio))
-                .then_some(())
-                .ok_or(terramech::ParamError {
-                    field: "damping_ratio",
-                    value: f64::from(damping_ratio),
-                    unit: "s",
-                    expected: terramech::Domain::NonNegative,
-                })?;
+            terramech::error::check(
+                "damping_ratio",
+                f64::from(damping_ratio),
+                "s",
+                terramech::Domain::NonNegative,
+            )?;
         }
         Ok(Wheel {
             collider: self.collider,

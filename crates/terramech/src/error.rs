@@ -66,8 +66,10 @@ fn unit_suffix(unit: &str) -> String {
     }
 }
 
-/// Returns `value` when it lies in `expected`, a [`ParamError`] otherwise.
-pub(crate) fn check(
+/// Returns `value` when it lies in `expected`, a [`ParamError`] naming
+/// `field` and `unit` otherwise: the one validation every crate of the
+/// workspace uses.
+pub fn check(
     field: &'static str,
     value: f64,
     unit: &'static str,

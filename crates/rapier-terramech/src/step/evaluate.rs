@@ -42,6 +42,13 @@ pub(crate) struct Evaluation {
     pub slip_angle: f32,
     /// Whether the sinkage passed the axle.
     pub clamped: bool,
+    /// What the soil's model gives at that slip and sinkage.
+    pub soil: SoilAnswer,
+}
+
+/// The part of an [`Evaluation`] that depends on the soil's model.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SoilAnswer {
     /// The reaction at the wheel's slip, mirrored into its direction.
     pub desired: GroundReaction,
     /// The reaction at full slip in the wheel's direction (bounds of the
@@ -76,26 +83,31 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
     let slip_angle = k
         .u_lateral
         .atan2(k.u_forward.abs().max(inputs.slip_speed_floor));
-    let mut e = match inputs.model {
-        Model::WongReece(soil) => wong_reece(soil, inputs, slip, slip_angle),
-        Model::ConeIndex(soil, decomposition) => {
-            cone_index(soil, *decomposition, inputs, slip, slip_angle)
-        }
+    let soil = match inputs.model {
+        Model::WongReece(soil) => wong_reece(soil, inputs, slip),
+        Model::ConeIndex(soil, decomposition) => cone_index(soil, *decomposition, inputs, slip),
     };
-    e.clamped = f64::from(inputs.sinkage) > r;
     let values = [
-        e.desired.normal,
-        e.desired.traction,
-        e.desired.compaction,
-        e.desired.residual_torque,
-        e.full_slip.traction,
-        e.full_slip.compaction,
-        e.full_slip.residual_torque,
-        e.lateral_capacity,
-        e.tangent_stiffness,
+        soil.desired.normal,
+        soil.desired.traction,
+        soil.desired.compaction,
+        soil.desired.residual_torque,
+        soil.full_slip.traction,
+        soil.full_slip.compaction,
+        soil.full_slip.residual_torque,
+        soil.lateral_capacity,
+        soil.tangent_stiffness,
     ];
     // The rows are f32: a force finite in f64 can still overflow there.
-    values.iter().all(|&v| (v as f32).is_finite()).then_some(e)
+    values
+        .iter()
+        .all(|&v| (v as f32).is_finite())
+        .then_some(Evaluation {
+            slip,
+            slip_angle,
+            clamped: f64::from(inputs.sinkage) > r,
+            soil,
+        })
 }
 
 /// Full-slip values bound the regularized rows and nothing else.
@@ -103,12 +115,7 @@ fn needs_full_slip(regularization: Regularization) -> bool {
     regularization.traction || regularization.compaction || regularization.residual_torque
 }
 
-fn wong_reece(
-    soil: &WongReeceSoil,
-    inputs: &Inputs<'_>,
-    slip: Slip,
-    slip_angle: f32,
-) -> Evaluation {
+fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip) -> SoilAnswer {
     let geometry = inputs.geometry;
     let r = geometry.radius();
     let sinkage = f64::from(inputs.sinkage);
@@ -134,10 +141,7 @@ fn wong_reece(
         0.0
     };
     let angles = resultants.angles;
-    Evaluation {
-        slip,
-        slip_angle,
-        clamped: false,
+    SoilAnswer {
         desired,
         full_slip,
         normal_row: Row {
@@ -158,8 +162,7 @@ fn cone_index(
     decomposition: Decomposition,
     inputs: &Inputs<'_>,
     slip: Slip,
-    slip_angle: f32,
-) -> Evaluation {
+) -> SoilAnswer {
     let geometry = inputs.geometry;
     let r = geometry.radius();
     let sinkage = f64::from(inputs.sinkage);
@@ -183,10 +186,7 @@ fn cone_index(
     // for the shear strength (cheap here).
     let full_slip = evaluate(slip.direction.signum());
     let bn = soil.mobility_number(geometry, load);
-    Evaluation {
-        slip,
-        slip_angle,
-        clamped: false,
+    SoilAnswer {
         desired,
         full_slip,
         normal_row: Row {

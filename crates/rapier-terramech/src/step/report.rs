@@ -15,7 +15,7 @@ const AT_BOUND_TOLERANCE: f32 = 1e-3;
 /// The telemetry of a wheel whose rows were just built; applied values
 /// follow after the step.
 pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -> WheelTelemetry {
-    let d = &e.desired;
+    let d = &e.soil.desired;
     let desired = [
         d.normal.max(0.0) as f32,
         d.traction as f32,
@@ -49,7 +49,7 @@ pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -
         contact_point_ws: frame.point_ws,
         normal_ws: frame.normal_ws,
         forward_ws: frame.forward_ws,
-        mobility_number: e.mobility_number,
+        mobility_number: e.soil.mobility_number,
         clamped: e.clamped,
         components,
     }

@@ -106,7 +106,7 @@ pub(crate) fn rows(
     floors: SpeedFloors,
     substep_dt: f32,
 ) -> Rows {
-    let normal = capped_normal(e.normal_row, k, substep_dt);
+    let normal = capped_normal(e.soil.normal_row, k, substep_dt);
     let row = |regularized: bool, desired: f64, full: f64, u: f32| {
         if regularized {
             Row::regularized(desired as f32, full as f32, u, floors.regularization)
@@ -115,7 +115,7 @@ pub(crate) fn rows(
         }
     };
     let lateral = lateral(e, k, floors.slip);
-    let (d, f) = (&e.desired, &e.full_slip);
+    let (d, f) = (&e.soil.desired, &e.soil.full_slip);
     let mut rows = [Row::default(); 5];
     rows[ReactionComponent::Normal as usize] = normal;
     rows[ReactionComponent::Traction as usize] =
@@ -173,14 +173,14 @@ fn capped_normal(mut row: Row, k: &Kinematics, substep_dt: f32) -> Row {
 fn lateral(e: &Evaluation, k: &Kinematics, slip_speed_floor: f32) -> Lateral {
     let floor = f64::from(slip_speed_floor);
     let tan_beta = f64::from(k.u_lateral).abs() / f64::from(k.u_forward).abs().max(floor);
-    let j_max = e.arc * (1.0 - e.slip.ratio) * tan_beta;
+    let j_max = e.soil.arc * (1.0 - e.slip.ratio) * tan_beta;
     let rim_speed = f64::from(k.rim_speed());
     let moving = f64::from(k.u_forward).abs().max(rim_speed.abs());
     let hold = (LATERAL_HOLD_FADE_END - moving / floor).clamp(0.0, 1.0);
-    let sheared = mean_shear_fraction(j_max / e.shear_k);
+    let sheared = mean_shear_fraction(j_max / e.soil.shear_k);
     Lateral {
-        force: e.lateral_capacity * sheared,
-        bound: e.lateral_capacity * sheared.max(hold),
+        force: e.soil.lateral_capacity * sheared,
+        bound: e.soil.lateral_capacity * sheared.max(hold),
     }
 }
 
@@ -203,9 +203,9 @@ fn explicit_forces(
     lateral_bound: f64,
     slip_speed_floor: f32,
 ) -> ExplicitForces {
-    let damping = f64::from(damping_ratio) * e.tangent_stiffness.max(0.0);
+    let damping = f64::from(damping_ratio) * e.soil.tangent_stiffness.max(0.0);
     let floor = f64::from(slip_speed_floor);
-    let d = &e.desired;
+    let d = &e.soil.desired;
     ExplicitForces {
         normal: (d.normal - damping * f64::from(k.u_normal)).max(0.0) as f32,
         traction: d.traction as f32,
@@ -220,6 +220,7 @@ mod tests {
     use terramech::{GroundReaction, Slip};
 
     use super::*;
+    use crate::step::evaluate::SoilAnswer;
 
     const FLOORS: SpeedFloors = SpeedFloors {
         slip: 0.05,
@@ -234,28 +235,30 @@ mod tests {
             },
             slip_angle: 0.0,
             clamped: false,
-            desired: GroundReaction {
-                normal,
-                traction: 300.0,
-                compaction: 120.0,
-                residual_torque: 4.0,
+            soil: SoilAnswer {
+                desired: GroundReaction {
+                    normal,
+                    traction: 300.0,
+                    compaction: 120.0,
+                    residual_torque: 4.0,
+                },
+                full_slip: GroundReaction {
+                    normal,
+                    traction: 900.0,
+                    compaction: 150.0,
+                    residual_torque: 9.0,
+                },
+                normal_row: Row {
+                    lower: 0.0,
+                    upper: normal as f32,
+                    ..Row::default()
+                },
+                lateral_capacity: 800.0,
+                mobility_number: None,
+                tangent_stiffness: 2.0e5,
+                arc: 0.1,
+                shear_k: 0.02,
             },
-            full_slip: GroundReaction {
-                normal,
-                traction: 900.0,
-                compaction: 150.0,
-                residual_torque: 9.0,
-            },
-            normal_row: Row {
-                lower: 0.0,
-                upper: normal as f32,
-                ..Row::default()
-            },
-            lateral_capacity: 800.0,
-            mobility_number: None,
-            tangent_stiffness: 2.0e5,
-            arc: 0.1,
-            shear_k: 0.02,
         }
     }
 
@@ -437,7 +440,7 @@ mod tests {
     #[test]
     fn a_spring_normal_row_shifts_its_target_by_the_offset() {
         let mut e = evaluation(500.0);
-        e.normal_row = Row {
+        e.soil.normal_row = Row {
             lower: 0.0,
             upper: 1000.0,
             damping: 50.0,
