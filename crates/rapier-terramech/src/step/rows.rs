@@ -262,6 +262,18 @@ mod tests {
         }
     }
 
+    /// The rows of an implicit wheel on [`evaluation`]`(500.0)`, 4 ms substeps.
+    fn implicit(k: &Kinematics, reg: Regularization) -> Rows {
+        rows(
+            &evaluation(500.0),
+            k,
+            ApplicationMode::Implicit,
+            reg,
+            FLOORS,
+            0.004,
+        )
+    }
+
     fn at(u_forward: f32, rim_speed: f32) -> Kinematics {
         Kinematics {
             u_forward,
@@ -315,14 +327,7 @@ mod tests {
 
     #[test]
     fn hard_rows_are_bounded_by_the_desired_values() {
-        let r = rows(
-            &evaluation(500.0),
-            &at(1.0, 1.2),
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            FLOORS,
-            0.004,
-        );
+        let r = implicit(&at(1.0, 1.2), Regularization::default());
         for (component, bound) in [(1, 300.0), (2, 120.0), (3, 4.0)] {
             assert_eq!(r.rows[component], Row::hard_symmetric(bound), "{component}");
         }
@@ -331,14 +336,7 @@ mod tests {
     #[test]
     fn regularized_rows_follow_eq_17() {
         let k = at(2.0, 2.5);
-        let r = rows(
-            &evaluation(500.0),
-            &k,
-            ApplicationMode::Implicit,
-            Regularization::ALL,
-            FLOORS,
-            0.004,
-        );
+        let r = implicit(&k, Regularization::ALL);
         let traction = r.rows[ReactionComponent::Traction as usize];
         assert_eq!((traction.lower, traction.upper), (-900.0, 900.0));
         // d = lambda_D / |u|, u the contact point's speed (-0.5 m/s).
@@ -346,39 +344,18 @@ mod tests {
         let compaction = r.rows[ReactionComponent::Compaction as usize];
         assert!((compaction.damping - 120.0 / 2.0).abs() < 1e-4);
         // At rest the damping stops growing at the floor.
-        let rest = rows(
-            &evaluation(500.0),
-            &at(0.0, 0.0),
-            ApplicationMode::Implicit,
-            Regularization::ALL,
-            FLOORS,
-            0.004,
-        );
+        let rest = implicit(&at(0.0, 0.0), Regularization::ALL);
         assert!((rest.rows[1].damping - 300.0 / FLOORS.regularization).abs() < 1e-1);
     }
 
     #[test]
     fn a_wheel_at_rest_holds_its_lateral_capacity_and_a_rolling_one_shears() {
-        let rest = rows(
-            &evaluation(500.0),
-            &at(0.0, 0.0),
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            FLOORS,
-            0.004,
-        );
+        let rest = implicit(&at(0.0, 0.0), Regularization::default());
         assert_eq!(rest.rows[ReactionComponent::Lateral as usize].upper, 800.0);
         // Rolling at 1 m/s without slip, sideways at 0.1 m/s: beta = atan 0.1.
         let mut k = at(1.0, 1.0);
         k.u_lateral = 0.1;
-        let rolling = rows(
-            &evaluation(500.0),
-            &k,
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            FLOORS,
-            0.004,
-        );
+        let rolling = implicit(&k, Regularization::default());
         // j grows linearly to j_max = arc tan(beta) = 0.01 m over the arc;
         // the mean of 1 - exp(-j/K), by the midpoint rule in the test.
         let (j_max, shear_k, n) = (0.1 * 0.1, 0.02, 100_000);
@@ -426,14 +403,7 @@ mod tests {
             "{:?}",
             r.explicit
         );
-        let implicit = rows(
-            &evaluation(500.0),
-            &k,
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            FLOORS,
-            0.004,
-        );
+        let implicit = implicit(&k, Regularization::default());
         assert_eq!(implicit.explicit, ExplicitForces::default());
     }
 
