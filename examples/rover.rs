@@ -273,7 +273,7 @@ fn attach_rover_meshes(
     chassis: Query<Entity, Added<RoverChassis>>,
     wheels: Query<(Entity, &SoilWheel), Added<SoilWheel>>,
 ) {
-    let spec = testbed::rover::RoverSpec::default();
+    let spec = RoverSpec::default();
     for entity in &chassis {
         let h = spec.chassis_half_extents;
         commands.entity(entity).insert((

@@ -131,7 +131,7 @@ fn main() -> ExitCode {
         }
     }
     let m = *app.world().resource::<Metrics>();
-    let spec = testbed::rover::RoverSpec::default();
+    let spec = RoverSpec::default();
     let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * GRAVITY;
     let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
     println!(

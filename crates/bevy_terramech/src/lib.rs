@@ -50,9 +50,12 @@
 //! for _ in 0..60 {
 //!     app.update();
 //! }
-//! let telemetry = app.world().get::<SoilWheelTelemetry>(wheel).expect("registered").0;
+//! let world = app.world_mut();
+//! let gravity = world.query::<&RapierConfiguration>().single(world).expect("one context").gravity;
+//! let weight = 40.0 * gravity.length();
+//! let telemetry = world.get::<SoilWheelTelemetry>(wheel).expect("registered").0;
 //! let normal = telemetry.component(ReactionComponent::Normal).applied;
-//! assert!((normal - 40.0 * 9.81).abs() < 0.02 * 40.0 * 9.81, "{normal} N");
+//! assert!((normal - weight).abs() < 0.02 * weight, "{normal} N against {weight} N");
 //! ```
 //!
 //! Units are SI (m, N, N m, s, rad).

@@ -43,8 +43,9 @@
 //! }
 //! let telemetry = plugin.wheels.get(wheel).expect("registered").telemetry();
 //! let normal = telemetry.component(ReactionComponent::Normal).applied;
+//! let weight = 40.0 * world.gravity.length();
 //! assert!(telemetry.in_contact && telemetry.sinkage > 0.0);
-//! assert!((normal - 40.0 * 9.81).abs() < 0.02 * 40.0 * 9.81, "{normal} N");
+//! assert!((normal - weight).abs() < 0.02 * weight, "{normal} N against {weight} N");
 //! # Ok::<(), rapier_terramech::TerramechError>(())
 //! ```
 //!

@@ -294,14 +294,13 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         saved,
     } = world;
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
-    let found =
-        contact.and_then(|c| Some((c, state::read(&c, bodies, colliders, impulse_joints)?)));
+    let found = contact.and_then(|c| Some((c, state::read(&c, bodies, impulse_joints)?)));
     let Some((contact, kinematics)) = found else {
         joints::disable(wheel, impulse_joints);
         wheel.telemetry = WheelTelemetry::default();
         return;
     };
-    let terrain_body = match colliders.get(contact.frame.soil).and_then(|c| c.parent()) {
+    let terrain_body = match contact.soil_body {
         Some(body) => body,
         None => *anchor.get_or_insert_with(|| bodies.insert(RigidBodyBuilder::fixed())),
     };
@@ -324,16 +323,12 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         };
         return;
     };
-    let floors = rows::SpeedFloors {
-        slip: settings.slip_speed_floor,
-        regularization: settings.regularization_speed_floor,
-    };
     let rows = rows::rows(
         &evaluation,
         &kinematics,
         wheel.mode,
         wheel.regularization,
-        floors,
+        settings,
         context.substep_dt,
     );
     wheel.telemetry = report::before_step(&evaluation, &rows, &contact);

@@ -21,6 +21,8 @@ const MIN_HEADING_LENGTH: f32 = 1e-3;
 pub(crate) struct WheelContact {
     /// The wheel's body (dynamic and enabled).
     pub body: RigidBodyHandle,
+    /// The body carrying the soil collider, if it has one.
+    pub soil_body: Option<RigidBodyHandle>,
     /// The wheel centre \[m\].
     pub centre_ws: Vector,
     /// Where and how deep it touches.
@@ -71,6 +73,7 @@ pub(crate) fn query(
     let (frame, model) = best?;
     Some(WheelContact {
         body: body_handle,
+        soil_body: colliders.get(frame.soil).and_then(|c| c.parent()),
         centre_ws,
         frame,
         model,

@@ -5,12 +5,15 @@
 
 use super::evaluate::Evaluation;
 use super::state::Kinematics;
+use crate::settings::TerramechSettings;
 use crate::telemetry::ReactionComponent;
 use crate::wheel::{ApplicationMode, Regularization};
 
 /// The acceleration \[m/s^2\] the capped normal row can hold the carried
 /// mass at, beyond stopping its approach within one substep: 4 g, since
-/// 2 g stalled the demo rover where its ramp meets the plain.
+/// 2 g stalled the demo rover where its ramp meets the plain. It is
+/// Earth's g whatever the world's gravity, and the carried mass is guessed
+/// one joint away: a known limit of the cap (README, Guarantees).
 const NORMAL_CAP_ACCELERATION: f32 = 4.0 * 9.81;
 
 /// A wheel at rest holds its full lateral capacity (it parks on a side
@@ -72,13 +75,6 @@ pub(crate) struct ExplicitForces {
     pub lateral: f32,
 }
 
-/// The speed floors of the settings \[m/s\].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SpeedFloors {
-    pub slip: f32,
-    pub regularization: f32,
-}
-
 /// Stage 4's result.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Rows {
@@ -103,18 +99,23 @@ pub(crate) fn rows(
     k: &Kinematics,
     mode: ApplicationMode,
     reg: Regularization,
-    floors: SpeedFloors,
+    settings: &TerramechSettings,
     substep_dt: f32,
 ) -> Rows {
     let normal = capped_normal(e.soil.normal_row, k, substep_dt);
     let row = |regularized: bool, desired: f64, full: f64, u: f32| {
         if regularized {
-            Row::regularized(desired as f32, full as f32, u, floors.regularization)
+            Row::regularized(
+                desired as f32,
+                full as f32,
+                u,
+                settings.regularization_speed_floor,
+            )
         } else {
             Row::hard_symmetric(desired as f32)
         }
     };
-    let lateral = lateral(e, k, floors.slip);
+    let lateral = lateral(e, k, settings.slip_speed_floor);
     let (d, f) = (&e.soil.desired, &e.soil.full_slip);
     let mut rows = [Row::default(); 5];
     rows[ReactionComponent::Normal as usize] = normal;
@@ -130,9 +131,13 @@ pub(crate) fn rows(
     );
     rows[ReactionComponent::Lateral as usize] = Row::hard_symmetric(lateral.bound as f32);
     let explicit = match mode {
-        ApplicationMode::Explicit { damping_ratio } => {
-            explicit_forces(e, k, damping_ratio, lateral.bound, floors.slip)
-        }
+        ApplicationMode::Explicit { damping_ratio } => explicit_forces(
+            e,
+            k,
+            damping_ratio,
+            lateral.bound,
+            settings.slip_speed_floor,
+        ),
         ApplicationMode::Implicit => ExplicitForces::default(),
     };
     Rows {
@@ -222,11 +227,6 @@ mod tests {
     use super::*;
     use crate::step::evaluate::SoilAnswer;
 
-    const FLOORS: SpeedFloors = SpeedFloors {
-        slip: 0.05,
-        regularization: 0.01,
-    };
-
     fn evaluation(normal: f64) -> Evaluation {
         Evaluation {
             slip: Slip {
@@ -269,7 +269,7 @@ mod tests {
             k,
             ApplicationMode::Implicit,
             reg,
-            FLOORS,
+            &TerramechSettings::default(),
             0.004,
         )
     }
@@ -304,7 +304,7 @@ mod tests {
             &k,
             ApplicationMode::Implicit,
             Regularization::default(),
-            FLOORS,
+            &TerramechSettings::default(),
             dt,
         );
         assert_eq!(soft.rows[0].upper, 500.0);
@@ -313,7 +313,7 @@ mod tests {
             &k,
             ApplicationMode::Implicit,
             Regularization::default(),
-            FLOORS,
+            &TerramechSettings::default(),
             dt,
         );
         let cap = 100.0 * (1.0 / dt + 4.0 * 9.81);
@@ -345,7 +345,7 @@ mod tests {
         assert!((compaction.damping - 120.0 / 2.0).abs() < 1e-4);
         // At rest the damping stops growing at the floor.
         let rest = implicit(&at(0.0, 0.0), Regularization::ALL);
-        assert!((rest.rows[1].damping - 300.0 / FLOORS.regularization).abs() < 1e-1);
+        assert!((rest.rows[1].damping - 300.0 / 0.01).abs() < 1e-1);
     }
 
     #[test]
@@ -385,7 +385,7 @@ mod tests {
             &k,
             ApplicationMode::Explicit { damping_ratio: 0.1 },
             Regularization::default(),
-            FLOORS,
+            &TerramechSettings::default(),
             0.004,
         );
         // F = F_n - eta k v_n = 500 + 0.1 * 2e5 * 0.1.
@@ -421,7 +421,7 @@ mod tests {
             &at(0.0, 0.0),
             ApplicationMode::Implicit,
             Regularization::default(),
-            FLOORS,
+            &TerramechSettings::default(),
             0.004,
         );
         // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.

@@ -43,14 +43,10 @@ pub(crate) fn spin_axis_ws(contact: &WheelContact) -> Vector {
 pub(crate) fn read(
     contact: &WheelContact,
     bodies: &RigidBodySet,
-    colliders: &ColliderSet,
     impulse_joints: &ImpulseJointSet,
 ) -> Option<Kinematics> {
     let body = bodies.get(contact.body)?;
-    let terrain = colliders
-        .get(contact.frame.soil)
-        .and_then(|c| c.parent())
-        .and_then(|h| bodies.get(h));
+    let terrain = contact.soil_body.and_then(|h| bodies.get(h));
     let relative = |p: Vector| {
         body.velocity_at_point(p) - terrain.map_or(Vector::ZERO, |t| t.velocity_at_point(p))
     };
