@@ -118,6 +118,7 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
         counted(|| {
             plugin.pre_step(
                 &params,
+                physics.gravity,
                 &mut physics.bodies,
                 &physics.colliders,
                 &physics.narrow_phase,

@@ -157,7 +157,14 @@ fn sinkage_on_a_15_degree_slope_is_along_the_slope_normal() {
     );
     bodies[body].set_translation(centre, true);
     bodies[body].set_linvel(Vector::ZERO, true);
-    plugin.pre_step(&params, &mut bodies, &colliders, &narrow, &mut joints);
+    plugin.pre_step(
+        &params,
+        Vector::ZERO,
+        &mut bodies,
+        &colliders,
+        &narrow,
+        &mut joints,
+    );
     let t = *plugin.wheels.get(handle).unwrap().telemetry();
     assert!(t.in_contact);
     assert!((t.sinkage - 0.03).abs() < 1e-5, "sinkage {}", t.sinkage);

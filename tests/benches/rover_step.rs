@@ -48,6 +48,7 @@ fn rover_step(c: &mut Criterion) {
             let plugin = w.plugin.as_mut().unwrap();
             plugin.pre_step(
                 &w.physics.integration_parameters,
+                w.physics.gravity,
                 &mut w.physics.bodies,
                 &w.physics.colliders,
                 &w.physics.narrow_phase,

@@ -516,16 +516,22 @@ fn step_parameters(
 fn pre_step(
     mut state: ResMut<TerramechState>,
     mut context: WriteRapierContext,
+    configuration: Query<&RapierConfiguration>,
     mode: Res<TimestepMode>,
     time: Res<Time>,
 ) {
     let Ok(mut ctx) = context.single_mut() else {
         return;
     };
+    let gravity = configuration
+        .iter()
+        .next()
+        .map_or(Vec3::ZERO, |c| c.gravity);
     let ctx = &mut ctx;
     let params = step_parameters(&ctx.simulation.integration_parameters, &mode, &time);
     state.plugin.pre_step(
         &params,
+        gravity,
         &mut ctx.rigidbody_set.bodies,
         &ctx.colliders.colliders,
         &ctx.simulation.narrow_phase,

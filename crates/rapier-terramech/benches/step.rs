@@ -79,6 +79,7 @@ fn step(c: &mut Criterion) {
             let params = p.integration_parameters;
             plugin.pre_step(
                 &params,
+                p.gravity,
                 &mut p.bodies,
                 &p.colliders,
                 &p.narrow_phase,

@@ -83,6 +83,9 @@ impl SteppingStrategy {
             SteppingStrategy::SplitSteps { .. } => {
                 params.dt /= self.steps_per_call() as f32;
                 params.num_solver_iterations = 1;
+                params.num_internal_pgs_iterations = params
+                    .num_internal_pgs_iterations
+                    .max(SINGLE_SUBSTEP_MIN_PGS_ITERATIONS);
             }
             SteppingStrategy::SingleSubstep => {
                 params.num_solver_iterations = 1;

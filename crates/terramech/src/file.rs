@@ -9,6 +9,8 @@
 //! friction_angle = 0.4887     # rad
 //! shear_modulus_k = 0.01      # m
 //! rebound_ratio = 0.0         # -, optional, default 0
+//! damping_r = 300000.0        # Pa s/m, optional (default: the soil's
+//!                             # WongReeceSoil::reference_damping_r)
 //! pressure = { form = "bekker", bekker_kc = 990.0, bekker_kphi = 1528430.0 }
 //! theta_m = { law = "ratio", c0 = 0.4, c1 = 0.15 }
 //!

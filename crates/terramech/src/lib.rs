@@ -43,8 +43,8 @@ pub use error::{Domain, ParamError};
 pub use reaction::GroundReaction;
 pub use slip::Slip;
 pub use soil::{
-    ConeIndexParams, ConeIndexSoil, Preset, PressureSinkage, Soil, ThetaMLaw, WongReeceParams,
-    WongReeceSoil,
+    ConeIndexParams, ConeIndexSoil, Preset, PressureSinkage, REFERENCE_WHEEL, ReferenceWheel, Soil,
+    ThetaMLaw, WongReeceParams, WongReeceSoil,
 };
 pub use steady::{Model, SteadyError, SteadyPoint, Support};
 pub use wheel::Wheel;

@@ -3,6 +3,8 @@
 use std::f64::consts::FRAC_PI_2;
 
 use crate::error::{Domain, ParamError, check};
+use crate::roots::brent;
+use crate::wheel::Wheel;
 
 /// The pressure-sinkage law sigma = k(b) zeta^n, in either of its two
 /// classic parameterisations. For n = 1 they are the same law with
@@ -179,6 +181,45 @@ pub struct WongReeceParams {
     /// choice for a rigid wheel.
     #[cfg_attr(feature = "serde", serde(default))]
     pub rebound_ratio: f64,
+    /// Rate resistance R \[Pa s/m\], in [0, 1e12]: the normal pressure a
+    /// sinking wheel meets beyond the static pressure-sinkage law, per m/s
+    /// of sinking speed. It is the vertical damping R of Chrono's Soil
+    /// Contact Model (projectchrono/chrono, `SCMTerrain`: "vertical damping
+    /// R per unit area \[Pa.s/m\] (proportional to vertical speed)"). It
+    /// acts only while the soil yields, so a wheel at rest or rolling at a
+    /// steady sinkage feels none of it; it is what makes a vehicle set down
+    /// at rest settle at its static sinkage instead of overshooting it
+    /// (about 1.8x in a rate-independent soil). `None` (the default, and a
+    /// soil file without the key) takes the soil's
+    /// [`WongReeceSoil::reference_damping_r`].
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub damping_r: Option<f64>,
+}
+
+/// The wheel the default rate resistance is set for: r = 0.35 m,
+/// b = 0.25 m, carrying 320 kg under 9.81 m/s^2 (a quarter of a 1280 kg
+/// car). Only the default of [`WongReeceParams::damping_r`] uses it.
+pub const REFERENCE_WHEEL: ReferenceWheel = ReferenceWheel {
+    radius: 0.35,
+    width: 0.25,
+    mass: 320.0,
+    gravity: 9.81,
+};
+
+/// A wheel and its load; see [`REFERENCE_WHEEL`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceWheel {
+    /// Radius \[m\].
+    pub radius: f64,
+    /// Width \[m\].
+    pub width: f64,
+    /// The mass it carries \[kg\].
+    pub mass: f64,
+    /// The gravity it carries it under \[m/s^2\].
+    pub gravity: f64,
 }
 
 /// A validated Wong-Reece soil; see [`crate::wong_reece`] for the model.
@@ -191,13 +232,14 @@ pub struct WongReeceParams {
 pub struct WongReeceSoil {
     params: WongReeceParams,
     tan_phi: f64,
+    damping_r: f64,
 }
 
 impl WongReeceSoil {
     /// Validates `params`: finite values, moduli >= 0 (not both zero),
     /// n in (0, 5], cohesion >= 0, friction_angle in (0, pi/2),
-    /// shear_modulus_k in (0, 10] m, the theta_m coefficients and
-    /// rebound_ratio in [0, 1].
+    /// shear_modulus_k in (0, 10] m, the theta_m coefficients,
+    /// rebound_ratio in [0, 1] and damping_r in [0, 1e12] Pa s/m.
     ///
     /// ```
     /// use terramech::{PressureSinkage, ThetaMLaw, WongReeceParams, WongReeceSoil};
@@ -209,6 +251,7 @@ impl WongReeceSoil {
     ///     shear_modulus_k: 0.01,
     ///     theta_m: ThetaMLaw::Ratio { c0: 0.4, c1: 0.15 },
     ///     rebound_ratio: 0.0,
+    ///     damping_r: None,
     /// })?;
     /// assert!(soil.params().n > 1.0);
     /// let err = WongReeceSoil::new(WongReeceParams { friction_angle: 2.0, ..*soil.params() })
@@ -244,10 +287,23 @@ impl WongReeceSoil {
             "",
             Domain::Closed(0.0, 1.0),
         )?;
-        Ok(Self {
+        if let Some(damping_r) = params.damping_r {
+            check(
+                "damping_r",
+                damping_r,
+                "Pa s/m",
+                Domain::Closed(0.0, MODULUS_MAX),
+            )?;
+        }
+        let mut soil = Self {
             params,
             tan_phi: params.friction_angle.tan(),
-        })
+            damping_r: 0.0,
+        };
+        soil.damping_r = params
+            .damping_r
+            .unwrap_or_else(|| soil.reference_damping_r());
+        Ok(soil)
     }
 
     /// The validated parameters.
@@ -258,6 +314,52 @@ impl WongReeceSoil {
     /// tan(phi), cached.
     pub fn tan_phi(&self) -> f64 {
         self.tan_phi
+    }
+
+    /// The rate resistance R in force \[Pa s/m\]: the parameter, or
+    /// [`Self::reference_damping_r`] when it is `None`.
+    pub fn damping_r(&self) -> f64 {
+        self.damping_r
+    }
+
+    /// The rate resistance that damps [`REFERENCE_WHEEL`] critically on this
+    /// soil: R = 2 sqrt(m k) / (b l), with k = dF_n/dz at the wheel's static
+    /// sinkage and l = r (sin theta_f - sin theta_r) the length of its
+    /// patch, so that c = R b l is the critical damping 2 sqrt(m k) of the
+    /// load bouncing on the soil's bearing stiffness \[Pa s/m\].
+    ///
+    /// A wheel of damping ratio zeta = R b l / (2 sqrt(m k)) set down at
+    /// rest overshoots its static sinkage by about 60% at zeta = 0.1, 12%
+    /// at 0.5, 3% at 0.7 and not at all from 1 (a rigid-plastic bearing
+    /// F = k' z^1.5 integrated with its rate term until the wheel stops).
+    /// The reference wheel's load on the Moon (1.62 m/s^2) gives about
+    /// zeta = 0.8; heavier loads on the same patch give less.
+    pub fn reference_damping_r(&self) -> f64 {
+        let ReferenceWheel {
+            radius,
+            width,
+            mass,
+            gravity,
+        } = REFERENCE_WHEEL;
+        let wheel = Wheel::new(radius, width).expect("the reference wheel is valid");
+        let load = mass * gravity;
+        let fz = |z: f64| self.resultants(&wheel, z, 0.0).fz();
+        let z = if fz(radius) > load {
+            brent(|z| fz(z) - load, 0.0, radius, 1e-9 * radius)
+        } else {
+            radius
+        };
+        let step = 1e-4 * radius;
+        let (above, below) = ((z + step).min(radius), (z - step).max(0.0));
+        let stiffness = ((fz(above) - fz(below)) / (above - below)).max(0.0);
+        let angles = self.contact_angles(&wheel, z, 0.0);
+        let length = radius * (angles.theta_f.sin() - angles.theta_r.sin());
+        let damping_r = 2.0 * (mass * stiffness).sqrt() / (width * length);
+        if damping_r.is_finite() {
+            damping_r.min(MODULUS_MAX)
+        } else {
+            0.0
+        }
     }
 }
 
@@ -490,6 +592,7 @@ impl Preset {
                     shear_modulus_k: k,
                     theta_m: TEXTBOOK_THETA_M,
                     rebound_ratio: 0.0,
+                    damping_r: None,
                 })
                 .expect("preset parameters are valid"),
             ),
@@ -510,6 +613,7 @@ impl Preset {
                         shear_modulus_k: 0.0115,
                         theta_m: ThetaMLaw::Absolute { c0: 0.2, c1: 0.1 },
                         rebound_ratio: 0.0,
+                        damping_r: None,
                     })
                     .expect("preset parameters are valid"),
                 ),
@@ -577,7 +681,7 @@ mod tests {
 
     #[test]
     fn invalid_parameters_name_their_field() {
-        let cases: [(WongReeceParams, &str); 8] = [
+        let cases: [(WongReeceParams, &str); 9] = [
             (WongReeceParams { n: 0.0, ..table1() }, "n"),
             (
                 WongReeceParams {
@@ -620,6 +724,13 @@ mod tests {
                     ..table1()
                 },
                 "rebound_ratio",
+            ),
+            (
+                WongReeceParams {
+                    damping_r: Some(-1.0),
+                    ..table1()
+                },
+                "damping_r",
             ),
             (
                 WongReeceParams {

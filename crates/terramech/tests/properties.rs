@@ -36,6 +36,7 @@ fn wong_reece_soil() -> impl Strategy<Value = WongReeceSoil> {
                     shear_modulus_k,
                     theta_m,
                     rebound_ratio,
+                    damping_r: None,
                 })
                 .unwrap()
             },

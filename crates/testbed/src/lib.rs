@@ -4,6 +4,7 @@
 //! a Rapier world stepped through the plugin. Not a public API
 //! (`publish = false`).
 
+pub mod car;
 pub mod plot;
 pub mod rig;
 pub mod rover;

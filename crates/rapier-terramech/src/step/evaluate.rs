@@ -4,7 +4,7 @@
 
 use terramech::{ConeIndexSoil, Decomposition, GroundReaction, Model, Slip, WongReeceSoil};
 
-use super::rows::Row;
+use super::rows::{Bearing, Plastic, Row};
 use super::state::Kinematics;
 use crate::wheel::{ApplicationMode, Regularization};
 
@@ -37,6 +37,8 @@ pub(crate) struct Inputs<'a> {
 /// The model's answer for one wheel and step.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Evaluation {
+    /// The sinkage it was evaluated at \[m\].
+    pub sinkage: f32,
     pub slip: Slip,
     /// atan of lateral over longitudinal centre speed \[rad\].
     pub slip_angle: f32,
@@ -54,9 +56,8 @@ pub(crate) struct SoilAnswer {
     /// The reaction at full slip in the wheel's direction (bounds of the
     /// regularized rows); `desired` when no row is regularized.
     pub full_slip: GroundReaction,
-    /// The normal row as the soil's law gives it, before the carried-mass
-    /// cap.
-    pub normal_row: Row,
+    /// The soil's normal law at the wheel's sinkage.
+    pub bearing: Bearing,
     /// The largest lateral force the patch can take \[N\].
     pub lateral_capacity: f64,
     /// The mobility number Bn (cone-index soils).
@@ -96,6 +97,7 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
         soil.full_slip.compaction,
         soil.full_slip.residual_torque,
         soil.lateral_capacity,
+        soil.bearing.magnitude(),
         soil.tangent_stiffness,
     ];
     // The rows are f32: a force finite in f64 can still overflow there.
@@ -103,6 +105,7 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
         .iter()
         .all(|&v| (v as f32).is_finite())
         .then_some(Evaluation {
+            sinkage: inputs.sinkage,
             slip,
             slip_angle,
             clamped: f64::from(inputs.sinkage) > r,
@@ -141,14 +144,24 @@ fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip) -> SoilAnsw
         0.0
     };
     let angles = resultants.angles;
+    let params = soil.params();
+    // F_n grows as z^(n + 1/2) at shallow sinkage (pressure as z^n over an
+    // arc whose length grows as sqrt z) and more slowly deeper down.
+    let stiffness = if sinkage > 0.0 {
+        (params.n + 1.0) * normal / sinkage
+    } else {
+        0.0
+    };
+    let patch_length = r * (angles.theta_f.sin() - angles.theta_r.sin());
     SoilAnswer {
         desired,
         full_slip,
-        normal_row: Row {
-            lower: 0.0,
-            upper: normal as f32,
-            ..Row::default()
-        },
+        bearing: Bearing::Plastic(Plastic {
+            force: normal,
+            stiffness,
+            rate_damping: soil.damping_r() * geometry.width() * patch_length,
+            relaxation_length: r * angles.theta_f.sin(),
+        }),
         lateral_capacity: resultants.shear_strength,
         mobility_number: None,
         tangent_stiffness,
@@ -189,12 +202,12 @@ fn cone_index(
     SoilAnswer {
         desired,
         full_slip,
-        normal_row: Row {
+        bearing: Bearing::Elastic(Row {
             lower: 0.0,
             upper: upper as f32,
             damping: d as f32,
             target: (k_z * sinkage / d) as f32,
-        },
+        }),
         lateral_capacity: full_slip.traction.abs(),
         mobility_number: bn.is_finite().then_some(bn as f32),
         tangent_stiffness: k_z,

@@ -188,12 +188,15 @@ pub(crate) fn applied(
 ) -> [f32; 5] {
     let mut forces = [0.0; 5];
     for ((force, slot), row) in forces.iter_mut().zip(&LAYOUT).zip(rows) {
+        let (offset, half_range) = row.split();
         let motor = impulse_joints
             .get(joints.handle(slot.anchor))
             .map_or(0.0, |j| {
                 -j.data.motors[slot.axis as usize].impulse / substep_dt
             });
-        *force = row.split().0 + motor;
+        // A motor of no range is not solved, and keeps the impulse of the
+        // last step it was.
+        *force = offset + motor.clamp(-half_range, half_range);
     }
     forces
 }

@@ -3,8 +3,7 @@
 //!
 //! 1. [`query`]: the contact query, the wheel's deepest soil, its sinkage
 //!    and contact frame at the current poses;
-//! 2. [`state`]: the wheel's velocities against the soil, and the mass it
-//!    carries;
+//! 2. [`state`]: the wheel's velocities against the soil;
 //! 3. [`evaluate`]: slip and the soil model's reaction;
 //! 4. [`rows`]: the bounded rows (implicit) or forces (explicit), from plain
 //!    numbers;
@@ -54,6 +53,10 @@ struct StepContext<'a> {
     soils: &'a SoilSet,
     settings: TerramechSettings,
     substep_dt: f32,
+    /// The Rapier step \[s\].
+    dt: f32,
+    /// The magnitude of the world's gravity \[m/s^2\].
+    gravity: f32,
 }
 
 impl Terramech {
@@ -160,7 +163,14 @@ impl Terramech {
         let mut timings = StepTimings::default();
         for _ in 0..stepping.steps_per_call() {
             let start = Instant::now();
-            self.pre_step(&params, bodies, colliders, narrow_phase, impulse_joints);
+            self.pre_step(
+                &params,
+                gravity,
+                bodies,
+                colliders,
+                narrow_phase,
+                impulse_joints,
+            );
             let pre_step_end = Instant::now();
             let wrapped = TerramechHooks::new(&self.soils, &self.wheels, hooks);
             pipeline.step(
@@ -186,12 +196,14 @@ impl Terramech {
         self.timings = timings;
     }
 
-    /// Before one Rapier step with `params`: runs the stages for every
-    /// awake wheel and writes the rows (implicit) or the forces (explicit).
-    /// Pair it with [`Terramech::post_step`] after the step.
+    /// Before one Rapier step with `params` under `gravity` \[m/s^2\] (the
+    /// world's, as passed to Rapier): runs the stages for every awake wheel
+    /// and writes the rows (implicit) or the forces (explicit). Pair it with
+    /// [`Terramech::post_step`] after the step.
     pub fn pre_step(
         &mut self,
         params: &IntegrationParameters,
+        gravity: Vector,
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
         narrow_phase: &NarrowPhase,
@@ -215,6 +227,8 @@ impl Terramech {
             soils,
             settings: *settings,
             substep_dt,
+            dt: params.dt,
+            gravity: gravity.length(),
         };
         for wheel in wheels.iter_mut() {
             // A sleeping wheel is not integrated: its rows, forces and
@@ -293,8 +307,18 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         anchor,
         saved,
     } = world;
+    // The step before, read before the telemetry is rebuilt: the normal
+    // rows' bounds follow what carried the wheel and how fast it sank.
+    let normal = wheel.telemetry.component(ReactionComponent::Normal);
+    let previous = rows::PreviousStep {
+        normal: normal.applied,
+        normal_at_bound: normal.at_bound && normal.applied > 0.0,
+        sinkage: wheel.telemetry.sinkage,
+        dt: context.dt,
+        gravity: context.gravity,
+    };
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
-    let found = contact.and_then(|c| Some((c, state::read(&c, bodies, impulse_joints)?)));
+    let found = contact.and_then(|c| Some((c, state::read(&c, bodies)?)));
     let Some((contact, kinematics)) = found else {
         joints::disable(wheel, impulse_joints);
         wheel.telemetry = WheelTelemetry::default();
@@ -330,6 +354,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         wheel.regularization,
         settings,
         context.substep_dt,
+        &previous,
     );
     wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
     wheel.rows = rows.rows;

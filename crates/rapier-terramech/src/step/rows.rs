@@ -9,12 +9,25 @@ use crate::settings::TerramechSettings;
 use crate::telemetry::ReactionComponent;
 use crate::wheel::{ApplicationMode, Regularization};
 
-/// The acceleration \[m/s^2\] the capped normal row can hold the carried
-/// mass at, beyond stopping its approach within one substep: 4 g, since
-/// 2 g stalled the demo rover where its ramp meets the plain. It is
-/// Earth's g whatever the world's gravity, and the carried mass is guessed
-/// one joint away: a known limit of the cap (README, Guarantees).
-const NORMAL_CAP_ACCELERATION: f32 = 4.0 * 9.81;
+/// How much the normal rows' bound may exceed the normal force the solver
+/// applied in the step before. A bound far above the force a step uses
+/// leaves the offset's residual (see [`capped`]), which raises the applied
+/// force and with it the next bound: with a bound of g F, offset g F / 2,
+/// a solve that cancels only a fraction a of the offset's excess applies
+/// W + (1 - a)(g F / 2 - W) under a load W, which settles at W for every
+/// a in (0, 1] only if g <= 2.
+const NORMAL_CAP_GROWTH: f32 = 2.0;
+
+/// The growth of the bound after a step that applied all of it: the load
+/// is more than the bound let through (a vehicle set down, a landing), the
+/// residual above cannot feed itself, and the bound catches up with the
+/// load in a few steps instead of letting the soil yield for many.
+const NORMAL_CAP_GROWTH_AT_BOUND: f32 = 8.0;
+
+/// Below this forward speed \[m/s\] a wheel meets no fresh soil and the
+/// plastic normal row is hard: the rolling recovery's damping would not be
+/// finite in f32.
+const MIN_ROLLING_SPEED: f32 = 1e-2;
 
 /// A wheel at rest holds its full lateral capacity (it parks on a side
 /// slope); the hold fades linearly from one slip speed floor to this many,
@@ -93,6 +106,62 @@ struct Lateral {
     bound: f64,
 }
 
+/// The soil's normal law at the wheel's sinkage, for the normal row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Bearing {
+    /// A spring-damper soil (the cone-index model's k_z and d_z): its row
+    /// as the spring gives it; the wheel rises where the spring pushes.
+    Elastic(Row),
+    /// A plastic soil (Wong-Reece).
+    Plastic(Plastic),
+}
+
+impl Bearing {
+    /// The sum of the law's magnitudes: finite in f32 exactly when every
+    /// value the normal row is built from is.
+    pub fn magnitude(&self) -> f64 {
+        match self {
+            Bearing::Elastic(row) => f64::from(row.upper.abs() + row.damping + row.target.abs()),
+            Bearing::Plastic(p) => {
+                p.force.abs() + p.stiffness.abs() + p.rate_damping.abs() + p.relaxation_length
+            }
+        }
+    }
+}
+
+/// A plastic soil's normal law: it holds a wheel at rest with up to F_n
+/// and yields under more, with the rate resistance on top while it yields;
+/// a rolling wheel's front arc meets soil it has not yet compacted, so a
+/// rolling wheel deeper than the sinkage that carries its load rises.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Plastic {
+    /// F_n at the wheel's sinkage and slip \[N\].
+    pub force: f64,
+    /// An upper estimate of dF_n/dz \[N/m\].
+    pub stiffness: f64,
+    /// The rate resistance R b l \[N s/m\] of the patch.
+    pub rate_damping: f64,
+    /// The distance \[m\] over which a rolling wheel leaves its rut for
+    /// fresh soil: the front arc's length along the heading.
+    pub relaxation_length: f64,
+}
+
+/// What the wheel did in the step before (zeros off the soil), and the
+/// world's gravity.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct PreviousStep {
+    /// The normal force the soil applied \[N\].
+    pub normal: f32,
+    /// Whether that force sat at its bound.
+    pub normal_at_bound: bool,
+    /// The sinkage at its start \[m\].
+    pub sinkage: f32,
+    /// Its length \[s\].
+    pub dt: f32,
+    /// The magnitude of the world's gravity \[m/s^2\].
+    pub gravity: f32,
+}
+
 /// The rows (and explicit forces) of one wheel.
 pub(crate) fn rows(
     e: &Evaluation,
@@ -101,8 +170,20 @@ pub(crate) fn rows(
     reg: Regularization,
     settings: &TerramechSettings,
     substep_dt: f32,
+    previous: &PreviousStep,
 ) -> Rows {
-    let normal = capped_normal(e.soil.normal_row, k, substep_dt);
+    let bearing = match e.soil.bearing {
+        Bearing::Elastic(row) => row,
+        Bearing::Plastic(plastic) => plastic_row(&plastic, e.sinkage, k, substep_dt, previous),
+    };
+    let growth = if previous.normal_at_bound {
+        NORMAL_CAP_GROWTH_AT_BOUND
+    } else {
+        NORMAL_CAP_GROWTH
+    };
+    let cap = growth * previous.normal.max(0.0)
+        + k.mass * (previous.gravity + (-k.u_normal).max(0.0) / substep_dt);
+    let normal = capped(bearing, cap);
     let row = |regularized: bool, desired: f64, full: f64, u: f32| {
         if regularized {
             Row::regularized(
@@ -147,21 +228,85 @@ pub(crate) fn rows(
     }
 }
 
-/// The normal row held to what the step needs.
+/// The normal row of a plastic soil. With u the normal velocity at the
+/// step's end and s the speed the sinkage grew at over the step before, the
+/// force on the wheel is F(u) = F_n - D u clamped to [0, F_n + (c + k h) s]:
 ///
-/// The offset that makes [0, F_n] exact must be cancelled by the motor
+/// - a wheel at rest is held (D infinite, a hard row) with up to F_n plus
+///   the rate resistance c s and k h s, the rise of F_n over a step's
+///   sinkage at that speed (the yield's position taken at the step's end,
+///   as an implicit spring's is), and yields under more;
+/// - a wheel rolling at forward speed v meets fresh soil under its front
+///   arc, so D = k l / v + k h: deeper than the sinkage z_e where F_n
+///   carries its load F, the wheel climbs at u = (F_n - F) / D, about
+///   v (z - z_e) / l, leaving its rut over the relaxation length l, and
+///   k h keeps the climb implicit in the position at large steps.
+///
+/// The sinking speed is read from the sinkage, not from the velocity Rapier
+/// reports after a step, which is not always the one that moved the bodies
+/// (with joints, the solver's velocity pass after the position update can
+/// leave a body reporting a speed at which it does not move): a bound from
+/// it held wheels that were not sinking.
+///
+/// At a steady sinkage the force is F_n whatever D is, so the steady state
+/// is the model's, with no memory of how the wheel got there.
+fn plastic_row(
+    p: &Plastic,
+    sinkage: f32,
+    k: &Kinematics,
+    substep_dt: f32,
+    previous: &PreviousStep,
+) -> Row {
+    let h = f64::from(substep_dt);
+    let implicit = p.stiffness * h;
+    let sank = f64::from((sinkage - previous.sinkage).max(0.0));
+    let sinking = if previous.dt > 0.0 {
+        sank / f64::from(previous.dt)
+    } else {
+        0.0
+    };
+    let upper = (p.force + (p.rate_damping + implicit) * sinking) as f32;
+    let speed = k.u_forward.abs();
+    let rolling = if speed > MIN_ROLLING_SPEED {
+        p.stiffness * p.relaxation_length / f64::from(speed)
+    } else {
+        0.0
+    };
+    let damping = rolling + implicit;
+    if rolling > 0.0 && (damping as f32).is_finite() {
+        Row {
+            lower: 0.0,
+            upper,
+            damping: damping as f32,
+            target: (p.force / damping) as f32,
+        }
+    } else {
+        Row {
+            lower: 0.0,
+            upper,
+            ..Row::default()
+        }
+    }
+}
+
+/// The normal row held to `cap` \[N\], its damped target moved by its
+/// offset.
+///
+/// The offset that makes [0, F] exact must be cancelled by the motor
 /// within the solve's few iterations, so a bound far above the force the
 /// step uses (a nearly rigid soil bears meganewtons) leaves a residual that
-/// launches the wheel. The bound is held to what stops the carried mass
-/// within one substep and holds it at [`NORMAL_CAP_ACCELERATION`]: where
-/// that is less than F_n the soil yields a little further this step, and
-/// the approach speed raises the bound for the next.
-fn capped_normal(mut row: Row, k: &Kinematics, substep_dt: f32) -> Row {
-    let cap = k.supported_mass * (k.u_normal.abs() / substep_dt + NORMAL_CAP_ACCELERATION);
-    row.upper = row.upper.min(cap);
-    // The regularized normal row's target moves the offset's mid-point into
-    // the damping law: with the offset c applied as a force the motor must
-    // give -D (u - u_R) - c = -D (u - (u_R - c / D)).
+/// launches the wheel. The bound is held to
+/// [`NORMAL_CAP_GROWTH`] times the normal force of the step before
+/// (whatever carries the wheel: a chassis, a suspension, a multibody chain,
+/// an external push, any gravity) plus what holds the wheel's own body
+/// and stops its approach within one substep; where that is less than the soil's bound the soil
+/// yields a little further this step, and the force it applied raises the
+/// bound for the next.
+fn capped(mut row: Row, cap: f32) -> Row {
+    row.upper = row.upper.min(cap.max(0.0));
+    // The damped row's target moves the offset's mid-point into the damping
+    // law: with the offset c applied as a force the motor must give
+    // -D (u - u_R) - c = -D (u - (u_R - c / D)).
     let (offset, _) = row.split();
     if row.damping > 0.0 {
         row.target -= offset / row.damping;
@@ -229,6 +374,7 @@ mod tests {
 
     fn evaluation(normal: f64) -> Evaluation {
         Evaluation {
+            sinkage: 0.05,
             slip: Slip {
                 ratio: 0.0,
                 direction: 1.0,
@@ -248,11 +394,7 @@ mod tests {
                     compaction: 150.0,
                     residual_torque: 9.0,
                 },
-                normal_row: Row {
-                    lower: 0.0,
-                    upper: normal as f32,
-                    ..Row::default()
-                },
+                bearing: Bearing::Plastic(plastic_at(normal)),
                 lateral_capacity: 800.0,
                 mobility_number: None,
                 tangent_stiffness: 2.0e5,
@@ -260,6 +402,38 @@ mod tests {
                 shear_k: 0.02,
             },
         }
+    }
+
+    /// A plastic soil bearing `force` at 5 cm: k = 2 F / z, c = 400 N s/m,
+    /// l = 0.1 m.
+    fn plastic_at(force: f64) -> Plastic {
+        Plastic {
+            force,
+            stiffness: 2.0 * force / 0.05,
+            rate_damping: 400.0,
+            relaxation_length: 0.1,
+        }
+    }
+
+    /// A step before that carried 500 N, sinking 1 mm in 10 ms, on Earth.
+    const PREVIOUS: PreviousStep = PreviousStep {
+        normal: 500.0,
+        normal_at_bound: false,
+        sinkage: 0.049,
+        dt: 0.01,
+        gravity: 9.81,
+    };
+
+    fn run(e: &Evaluation, k: &Kinematics, mode: ApplicationMode, substep_dt: f32) -> Rows {
+        rows(
+            e,
+            k,
+            mode,
+            Regularization::default(),
+            &TerramechSettings::default(),
+            substep_dt,
+            &PREVIOUS,
+        )
     }
 
     /// The rows of an implicit wheel on [`evaluation`]`(500.0)`, 4 ms substeps.
@@ -271,6 +445,7 @@ mod tests {
             reg,
             &TerramechSettings::default(),
             0.004,
+            &PREVIOUS,
         )
     }
 
@@ -278,7 +453,7 @@ mod tests {
         Kinematics {
             u_forward,
             u_traction: u_forward - rim_speed,
-            supported_mass: 100.0,
+            mass: 20.0,
             ..Kinematics::default()
         }
     }
@@ -295,34 +470,59 @@ mod tests {
     }
 
     #[test]
-    fn the_normal_bound_is_capped_by_the_carried_mass() {
+    fn the_normal_bound_follows_the_force_of_the_step_before() {
         let mut k = at(0.0, 0.0);
         k.u_normal = -1.0;
         let dt = 0.01;
-        let soft = rows(
-            &evaluation(500.0),
-            &k,
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            &TerramechSettings::default(),
-            dt,
+        let soft = run(&evaluation(500.0), &k, ApplicationMode::Implicit, dt);
+        // Soft: F_n plus (c + k h) s, c = 400 N s/m, k h = 2e4 * 0.01, s = 0.1 m/s.
+        assert!((soft.rows[0].upper - 560.0).abs() < 1e-3);
+        let rigid = run(&evaluation(1e7), &k, ApplicationMode::Implicit, dt);
+        // Twice the 500 N of the step before, plus what holds the 20 kg
+        // wheel and stops its approach at 1 m/s within 10 ms.
+        let cap = 2.0 * 500.0 + 20.0 * (9.81 + 1.0 / dt);
+        let normal = rigid.rows[0];
+        assert!((normal.upper - cap).abs() < 1e-3 * cap, "{normal:?}");
+        assert_eq!(normal.lower, 0.0);
+    }
+
+    #[test]
+    fn a_plastic_soil_holds_a_wheel_at_rest_and_resists_its_sinking() {
+        let e = evaluation(500.0);
+        let h = 0.004;
+        let r = run(&e, &at(0.0, 0.0), ApplicationMode::Implicit, h);
+        // Hard (no rise), up to F_n plus (c + k h) s: c = 400 N s/m,
+        // k h = 2e4 * 0.004, s = 1 mm in 10 ms.
+        let upper = 500.0 + (400.0 + 2.0e4 * 0.004) * 0.1;
+        let normal = r.rows[0];
+        assert_eq!(
+            (normal.lower, normal.damping, normal.target),
+            (0.0, 0.0, 0.0)
         );
-        assert_eq!(soft.rows[0].upper, 500.0);
-        let rigid = rows(
-            &evaluation(1e7),
-            &k,
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            &TerramechSettings::default(),
-            dt,
-        );
-        let cap = 100.0 * (1.0 / dt + 4.0 * 9.81);
+        assert!((normal.upper - upper).abs() < 1e-3, "{normal:?}");
+    }
+
+    #[test]
+    fn a_rolling_wheel_climbs_towards_the_sinkage_that_carries_its_load() {
+        let e = evaluation(500.0);
+        let (h, v) = (0.004f32, 2.0f32);
+        let r = run(&e, &at(v, v), ApplicationMode::Implicit, h);
+        let bearing = r.rows[0];
+        // F(u) = F_n - D u with D = k l / v + k h, through the offset:
+        // offset + motor = offset - D (u - t).
+        let k = 2.0 * 500.0 / 0.05;
+        let d = k * 0.1 / f64::from(v) + k * f64::from(h);
         assert!(
-            (rigid.rows[0].upper - cap).abs() < 1e-3 * cap,
-            "{:?}",
-            rigid.rows[0]
+            (f64::from(bearing.damping) - d).abs() < 1e-3 * d,
+            "{bearing:?}"
         );
-        assert_eq!(rigid.rows[0].lower, 0.0);
+        let offset = f64::from(bearing.upper) / 2.0;
+        let force_at =
+            |u: f64| offset - f64::from(bearing.damping) * (u - f64::from(bearing.target));
+        assert!((force_at(0.0) - 500.0).abs() < 1e-2);
+        // Carrying 400 N it climbs at (F_n - F) / D.
+        let climb = (500.0 - 400.0) / d;
+        assert!((force_at(climb) - 400.0).abs() < 1e-2);
     }
 
     #[test]
@@ -380,12 +580,10 @@ mod tests {
         k.u_normal = -0.1;
         k.u_lateral = 0.1;
         k.u_rim_lateral = 0.5;
-        let r = rows(
+        let r = run(
             &evaluation(500.0),
             &k,
             ApplicationMode::Explicit { damping_ratio: 0.1 },
-            Regularization::default(),
-            &TerramechSettings::default(),
             0.004,
         );
         // F = F_n - eta k v_n = 500 + 0.1 * 2e5 * 0.1.
@@ -410,21 +608,15 @@ mod tests {
     #[test]
     fn a_spring_normal_row_shifts_its_target_by_the_offset() {
         let mut e = evaluation(500.0);
-        e.soil.normal_row = Row {
+        e.soil.bearing = Bearing::Elastic(Row {
             lower: 0.0,
             upper: 1000.0,
             damping: 50.0,
             target: 0.2,
-        };
-        let r = rows(
-            &e,
-            &at(0.0, 0.0),
-            ApplicationMode::Implicit,
-            Regularization::default(),
-            &TerramechSettings::default(),
-            0.004,
-        );
+        });
+        let r = run(&e, &at(0.0, 0.0), ApplicationMode::Implicit, 0.004);
         // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.
-        assert!((r.rows[0].target - (0.2 - 500.0 / 50.0)).abs() < 1e-5);
+        let normal = r.rows[0];
+        assert!((normal.target - (0.2 - 500.0 / 50.0)).abs() < 1e-5);
     }
 }

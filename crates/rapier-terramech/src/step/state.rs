@@ -1,5 +1,5 @@
 //! Stage 2, the wheel state: the velocities the rows constrain, relative to
-//! the soil's body, and the mass the wheel carries.
+//! the soil's body.
 
 use rapier3d::prelude::*;
 
@@ -19,10 +19,9 @@ pub(crate) struct Kinematics {
     pub u_rim_lateral: f32,
     /// Spin about the spin axis \[rad/s\], forward positive.
     pub spin: f32,
-    /// The mass the wheel carries \[kg\]: its body's, and each dynamic body
-    /// jointed to it shared equally among that body's dynamic joints (a
-    /// chassis on four wheels puts a quarter on each).
-    pub supported_mass: f32,
+    /// The mass of the wheel's own body \[kg\] (not what it carries, which
+    /// the normal row reads from the force it applied).
+    pub mass: f32,
 }
 
 impl Kinematics {
@@ -40,11 +39,7 @@ pub(crate) fn spin_axis_ws(contact: &WheelContact) -> Vector {
 }
 
 /// The wheel's kinematics on `contact`; None when a value is not finite.
-pub(crate) fn read(
-    contact: &WheelContact,
-    bodies: &RigidBodySet,
-    impulse_joints: &ImpulseJointSet,
-) -> Option<Kinematics> {
+pub(crate) fn read(contact: &WheelContact, bodies: &RigidBodySet) -> Option<Kinematics> {
     let body = bodies.get(contact.body)?;
     let terrain = contact.soil_body.and_then(|h| bodies.get(h));
     let relative = |p: Vector| {
@@ -61,7 +56,7 @@ pub(crate) fn read(
         u_traction: v_point.dot(frame.forward_ws),
         u_rim_lateral: v_point.dot(frame.lateral_ws),
         spin: omega.dot(spin_axis_ws(contact)),
-        supported_mass: body.mass() + carried_mass(contact.body, bodies, impulse_joints),
+        mass: body.mass(),
     };
     let values = [
         state.u_normal,
@@ -70,30 +65,7 @@ pub(crate) fn read(
         state.u_traction,
         state.u_rim_lateral,
         state.spin,
-        state.supported_mass,
+        state.mass,
     ];
     values.iter().all(|v| v.is_finite()).then_some(state)
-}
-
-/// The mass of the dynamic bodies jointed to `wheel_body`, each shared
-/// equally among its own dynamic joints.
-fn carried_mass(
-    wheel_body: RigidBodyHandle,
-    bodies: &RigidBodySet,
-    impulse_joints: &ImpulseJointSet,
-) -> f32 {
-    let dynamic_neighbours = |of: RigidBodyHandle| {
-        impulse_joints
-            .attached_joints(of)
-            .filter_map(move |(b1, b2, _, _)| {
-                let other = if b1 == of { b2 } else { b1 };
-                bodies
-                    .get(other)
-                    .filter(|b| b.is_dynamic())
-                    .map(|b| (other, b))
-            })
-    };
-    dynamic_neighbours(wheel_body)
-        .map(|(other, b)| b.mass() / dynamic_neighbours(other).count().max(1) as f32)
-        .sum()
 }

@@ -1,0 +1,216 @@
+//! Any vehicle on soil: a car built three common ways (wheels on revolute
+//! joints, on sprung uprights, on multibody joints), set down at rest with
+//! its wheels touching the surface, under Earth, Mars and Moon gravity, on
+//! every preset. The soil must carry what each wheel carries, settle at the
+//! static sinkage of that load, and let a car that is not stuck drive off.
+//! Every expectation is the model's steady state, computed here by
+//! root-finding the load on the model (`Model::sinkage_for_load`).
+
+use rapier_terramech::{ReactionComponent, WheelTelemetry};
+use rapier3d::prelude::*;
+use terramech::{Model, Preset, Wheel};
+use testbed::car::{Car, CarSpec, Layout};
+use testbed::world::SoilWorld;
+
+const DT: f32 = 1.0 / 60.0;
+const EARTH: f32 = 9.81;
+const MARS: f32 = 3.71;
+const MOON: f32 = 1.62;
+
+struct Settled {
+    car: Car,
+    world: SoilWorld,
+    model: Model,
+    wheel: Wheel,
+}
+
+impl Settled {
+    fn telemetry(&self, k: usize) -> WheelTelemetry {
+        let plugin = self.world.plugin.as_ref().unwrap();
+        *plugin.wheels.get(self.car.wheels[k]).unwrap().telemetry()
+    }
+}
+
+/// How the load comes onto the soil.
+#[derive(Clone, Copy, PartialEq)]
+enum Loading {
+    /// Gravity (and the push) ramp from zero over 3 s, then hold for 2 s:
+    /// the static sinkage's quasi-static load.
+    Slow,
+    /// The car is released at rest under full gravity and settles for 4 s.
+    SetDown,
+}
+
+/// The car on `preset` under `g`, with `push` \[N\] pressing down on the
+/// chassis, loaded as `loading` says, stepped at `dt`.
+fn load(preset: Preset, layout: Layout, g: f32, push: f32, loading: Loading, dt: f32) -> Settled {
+    let model = Model::WongReece(preset.soil().wong_reece.unwrap());
+    let (mut world, _) = SoilWorld::on_soil_box(Some(model.clone()), dt, Rotation::IDENTITY);
+    let ramp = |t: f32| match loading {
+        Loading::Slow => (t / 3.0).min(1.0),
+        Loading::SetDown => 1.0,
+    };
+    world.physics.gravity = Vector::new(0.0, 0.0, -g * ramp(0.0));
+    if layout == Layout::Multibody {
+        // The rows' impulse joints on multibody links converge slowly: with
+        // 4 PGS iterations a wheel sinks up to 12% past its load's static
+        // sinkage, with 16 it does not (README, guarantees).
+        world
+            .physics
+            .integration_parameters
+            .num_internal_pgs_iterations = 16;
+    }
+    let spec = CarSpec::default();
+    let car = Car::spawn(&mut world, &spec, layout);
+    let seconds = match loading {
+        Loading::Slow => 5.0,
+        Loading::SetDown => 4.0,
+    };
+    for k in 0..(seconds / dt) as usize {
+        let f = ramp(k as f32 * dt);
+        world.physics.gravity = Vector::new(0.0, 0.0, -g * f);
+        // A changing gravity does not wake a sleeping car.
+        for (_, body) in world.physics.bodies.iter_mut() {
+            body.wake_up(true);
+        }
+        let chassis = &mut world.physics.bodies[car.chassis];
+        chassis.reset_forces(true);
+        chassis.add_force(Vector::new(0.0, 0.0, -push * f), true);
+        world.step();
+    }
+    Settled {
+        car,
+        world,
+        model,
+        wheel: Wheel::new(f64::from(spec.wheel_radius), f64::from(spec.wheel_width)).unwrap(),
+    }
+}
+
+/// Each wheel sits within 7% of the static sinkage of the normal force it
+/// reports, and their mean within 3% of the static sinkage of the mean
+/// force; the four carry the weight and the push within 2%. A chassis on
+/// four wheels is statically indeterminate: while the load comes on, the
+/// solver's shares between the wheels wander by a few percent, and a
+/// plastic soil keeps the sinkage of the most a wheel carried. The mean's 3%: at 60 Hz the yield lags the
+/// sinkage by a step (2.6% on the Moon and on heavy clay, under 2% on the
+/// rest).
+fn assert_carries_its_load(preset: Preset, layout: Layout, g: f32, push: f32) {
+    let s = load(preset, layout, g, push, Loading::Slow, DT);
+    let total = f64::from(CarSpec::default().mass(layout) * g + push);
+    let (mut sum_z, mut sum_applied) = (0.0, 0.0);
+    for k in 0..4 {
+        let t = s.telemetry(k);
+        assert!(t.in_contact && !t.clamped, "wheel {k}: {t:?}");
+        let applied = f64::from(t.component(ReactionComponent::Normal).applied);
+        let z = f64::from(t.sinkage);
+        let of_load = s.model.sinkage_for_load(&s.wheel, applied, 0.0).unwrap();
+        assert!(
+            (z - of_load).abs() < 0.07 * of_load,
+            "wheel {k}: sinkage {z} m, static sinkage of its {applied} N {of_load} m"
+        );
+        sum_z += z;
+        sum_applied += applied;
+    }
+    assert!(
+        (sum_applied - total).abs() < 0.02 * total,
+        "the wheels carry {sum_applied} N of {total} N"
+    );
+    let mean = s
+        .model
+        .sinkage_for_load(&s.wheel, sum_applied / 4.0, 0.0)
+        .unwrap();
+    assert!(
+        (sum_z / 4.0 - mean).abs() < 0.03 * mean,
+        "mean sinkage {} m, static sinkage of the mean load {mean} m",
+        sum_z / 4.0
+    );
+}
+
+/// Released at rest, each wheel settles within 10% of the static sinkage
+/// of a quarter of the weight.
+fn assert_settles_when_set_down(preset: Preset, layout: Layout, g: f32, dt: f32) {
+    let s = load(preset, layout, g, 0.0, Loading::SetDown, dt);
+    let quarter = f64::from(CarSpec::default().mass(layout) * g) / 4.0;
+    let nominal = s.model.sinkage_for_load(&s.wheel, quarter, 0.0).unwrap();
+    for k in 0..4 {
+        let t = s.telemetry(k);
+        let z = f64::from(t.sinkage);
+        assert!(
+            t.in_contact && (z - nominal).abs() < 0.1 * nominal,
+            "wheel {k}: sinkage {z} m, static sinkage {nominal} m"
+        );
+    }
+}
+
+macro_rules! carries {
+    ($($name:ident: $preset:expr, $layout:expr, $g:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            assert_carries_its_load($preset, $layout, $g, 0.0);
+        }
+    )*};
+}
+
+macro_rules! set_down {
+    ($($name:ident: $preset:expr, $layout:expr, $g:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            assert_settles_when_set_down($preset, $layout, $g, DT);
+        }
+    )*};
+}
+
+carries! {
+    revolute_car_carries_its_load_on_table1: Preset::Table1, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_dry_sand: Preset::DrySand, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_sandy_loam: Preset::SandyLoam, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_clayey_soil: Preset::ClayeySoil, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_heavy_clay: Preset::HeavyClay, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_lete_sand: Preset::LeteSand, Layout::Revolute, EARTH;
+    revolute_car_carries_its_load_on_lunar_regolith: Preset::LunarRegolith, Layout::Revolute, EARTH;
+    upright_car_carries_its_load_on_table1: Preset::Table1, Layout::SprungUpright, EARTH;
+    upright_car_carries_its_load_on_dry_sand: Preset::DrySand, Layout::SprungUpright, EARTH;
+    upright_car_carries_its_load_on_sandy_loam: Preset::SandyLoam, Layout::SprungUpright, EARTH;
+    upright_car_carries_its_load_on_heavy_clay: Preset::HeavyClay, Layout::SprungUpright, EARTH;
+    upright_car_carries_its_load_on_lete_sand: Preset::LeteSand, Layout::SprungUpright, EARTH;
+    multibody_car_carries_its_load_on_table1: Preset::Table1, Layout::Multibody, EARTH;
+    multibody_car_carries_its_load_on_dry_sand: Preset::DrySand, Layout::Multibody, EARTH;
+    multibody_car_carries_its_load_on_lete_sand: Preset::LeteSand, Layout::Multibody, EARTH;
+    revolute_car_carries_its_load_on_the_moon: Preset::LunarRegolith, Layout::Revolute, MOON;
+    upright_car_carries_its_load_on_the_moon: Preset::LunarRegolith, Layout::SprungUpright, MOON;
+    multibody_car_carries_its_load_on_the_moon: Preset::LunarRegolith, Layout::Multibody, MOON;
+    revolute_car_carries_its_load_on_mars: Preset::DrySand, Layout::Revolute, MARS;
+    upright_car_carries_its_load_on_mars: Preset::DrySand, Layout::SprungUpright, MARS;
+    multibody_car_carries_its_load_on_mars: Preset::LeteSand, Layout::Multibody, MARS;
+}
+
+#[test]
+fn a_push_on_the_chassis_is_carried_too() {
+    assert_carries_its_load(Preset::LeteSand, Layout::Revolute, EARTH, 6000.0);
+}
+
+set_down! {
+    revolute_car_set_down_settles_on_table1: Preset::Table1, Layout::Revolute, EARTH;
+    revolute_car_set_down_settles_on_dry_sand: Preset::DrySand, Layout::Revolute, EARTH;
+    revolute_car_set_down_settles_on_sandy_loam: Preset::SandyLoam, Layout::Revolute, EARTH;
+    revolute_car_set_down_settles_on_clayey_soil: Preset::ClayeySoil, Layout::Revolute, EARTH;
+    revolute_car_set_down_settles_on_lete_sand: Preset::LeteSand, Layout::Revolute, EARTH;
+    revolute_car_set_down_settles_on_lunar_regolith: Preset::LunarRegolith, Layout::Revolute, EARTH;
+    upright_car_set_down_settles_on_table1: Preset::Table1, Layout::SprungUpright, EARTH;
+    upright_car_set_down_settles_on_dry_sand: Preset::DrySand, Layout::SprungUpright, EARTH;
+    upright_car_set_down_settles_on_lete_sand: Preset::LeteSand, Layout::SprungUpright, EARTH;
+    multibody_car_set_down_settles_on_lete_sand: Preset::LeteSand, Layout::Multibody, EARTH;
+    multibody_car_set_down_settles_on_table1: Preset::Table1, Layout::Multibody, EARTH;
+    revolute_car_set_down_settles_on_the_moon: Preset::LunarRegolith, Layout::Revolute, MOON;
+    upright_car_set_down_settles_on_the_moon: Preset::LunarRegolith, Layout::SprungUpright, MOON;
+    multibody_car_set_down_settles_on_the_moon: Preset::LunarRegolith, Layout::Multibody, MOON;
+    revolute_car_set_down_settles_on_mars: Preset::DrySand, Layout::Revolute, MARS;
+    upright_car_set_down_settles_on_mars: Preset::DrySand, Layout::SprungUpright, MARS;
+}
+
+#[test]
+fn heavy_clay_set_down_settles_at_1ms() {
+    // Its 0.7 mm static sinkage is reached within one 60 Hz step, where the
+    // bearing's period is four of them: see the README's guarantees.
+    assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, 0.001);
+}
