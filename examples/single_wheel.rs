@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use rapier_terramech::ApplicationMode;
+use rapier_terramech::{ApplicationMode, SteppingStrategy};
 use testbed::plot::{Panel, Series, write_png};
 use testbed::single_wheel::{Case, ModelChoice, Run, STABLE_VZ_SWING, Scenario, run};
 use testbed::{fail, parse_args};
@@ -36,6 +36,16 @@ enum ModelArg {
     ConeIndexForce,
     /// Cone index, torque-equivalent (F_t = P, T_rr = M r).
     ConeIndexTorque,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum SteppingArg {
+    /// Four Rapier steps of dt / 4, one solver substep each.
+    SplitSteps,
+    /// One Rapier step with one solver substep.
+    SingleSubstep,
+    /// Rapier's parameters as they are.
+    Unchanged,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -71,6 +81,9 @@ struct Args {
     /// Regularize traction, compaction and residual torque (eq. 17).
     #[arg(long)]
     regularized: bool,
+    /// How the plugin steps Rapier (default: the plugin's default).
+    #[arg(long, value_enum)]
+    stepping: Option<SteppingArg>,
     /// Vertical damping ratio eta = d_z / k_z [s], >= 0, explicit mode (the paper uses 0.1).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     damping: f32,
@@ -153,6 +166,13 @@ fn case_from(args: &Args) -> Result<Case, String> {
         },
     };
     case.regularized = args.regularized;
+    if let Some(stepping) = args.stepping {
+        case.stepping = match stepping {
+            SteppingArg::SplitSteps => SteppingStrategy::SplitSteps { steps: 4 },
+            SteppingArg::SingleSubstep => SteppingStrategy::SingleSubstep,
+            SteppingArg::Unchanged => SteppingStrategy::Unchanged,
+        };
+    }
     if let Some(t) = args.t_max {
         case.t_max = check("t-max", t, t >= 0.0, "a value >= 0 N m")?;
     }
@@ -253,6 +273,11 @@ fn figures(dir: &Path) -> Result<(), String> {
                 });
             }
         }
+        cases.push(Case {
+            dt: 0.016,
+            stepping: SteppingStrategy::SingleSubstep,
+            ..base
+        });
         cases
     };
     let explicit = |eta| ApplicationMode::Explicit { damping_ratio: eta };
@@ -288,6 +313,10 @@ fn figures(dir: &Path) -> Result<(), String> {
             cases: vec![
                 at(accel(ApplicationMode::Implicit), 0.001),
                 at(accel(ApplicationMode::Implicit), 0.016),
+                Case {
+                    stepping: SteppingStrategy::SingleSubstep,
+                    ..at(accel(ApplicationMode::Implicit), 0.016)
+                },
             ],
             panels: motion.clone(),
         },
@@ -314,8 +343,9 @@ fn figures(dir: &Path) -> Result<(), String> {
         "# Section 4 through rapier-terramech\n\n\
          Every run starts at rest at the static sinkage. Steady-state runs (Figs. 5-7) are compared \
          with the steady state the `terramech` crate predicts without simulating: the pull fixes the \
-         slip, the model's torque at that slip fixes omega through eq. (19), v = r omega (1 - i); \
-         for Wong-Reece at the sinkage the run reached (the soil only yields).\n\n\
+         slip, the model's torque at that slip fixes omega through eq. (19), v = r omega (1 - i), \
+         all at the sinkage that carries the wheel's load at that slip (history-free: not the \
+         sinkage the run went through).\n\n\
          | figure | model | case | stable | slip | predicted | err | omega [rad/s] | predicted | err | v_x [m/s] | predicted | err |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );

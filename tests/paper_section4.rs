@@ -1,21 +1,31 @@
 //! The paper's section 4: the steady states of 4.2 against the foundation's
 //! steady-state prediction, and the explicit/implicit comparison of 4.1.
 
-use rapier_terramech::{ApplicationMode, Regularization};
+use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy};
 use terramech::steady::{Actuation, single_wheel_steady_state};
 use terramech::{Decomposition, Model, Support, Wheel};
 use testbed::rig::*;
 
+/// The plugin's strategies the claims are checked with.
+const SPLIT: SteppingStrategy = SteppingStrategy::SplitSteps { steps: 4 };
+const SINGLE: SteppingStrategy = SteppingStrategy::SingleSubstep;
+
 /// Runs the section 4.2 rig: eq. (19) actuation with `t_max`, pull `pull`,
-/// from rest at the static sinkage, for `seconds`.
-fn run_42(model: Model, t_max: f32, pull: f32, dt: f32, regularized: bool, seconds: f32) -> Rig {
+/// from rest at the static sinkage, for `seconds`, stepped with `stepping`.
+fn run_42(
+    model: Model,
+    (t_max, pull): (f32, f32),
+    (dt, stepping): (f32, SteppingStrategy),
+    regularized: bool,
+    seconds: f32,
+) -> Rig {
     let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
     let reg = if regularized {
         Regularization::ALL
     } else {
         Regularization::default()
     };
-    let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0);
+    let mut rig = Rig::new(model, |w| w.regularization(reg), dt, RADIUS - z0).strategy(stepping);
     let actuation = Actuation::paper(f64::from(t_max)).unwrap();
     rig.pull = pull;
     for _ in 0..(seconds / dt) as usize {
@@ -54,12 +64,12 @@ fn cone_index_steady(
     decomposition: Decomposition,
     t_max: f32,
     pull: f32,
-    dt: f32,
+    step: (f32, SteppingStrategy),
     regularized: bool,
 ) {
     let model = cone_index(decomposition);
-    let rig = run_42(model, t_max, pull, dt, regularized, 20.0);
-    let what = format!("{decomposition:?} dt {dt} regularized {regularized}");
+    let rig = run_42(model, (t_max, pull), step, regularized, 20.0);
+    let what = format!("{decomposition:?} {step:?} regularized {regularized}");
     assert_steady(
         &rig,
         &model,
@@ -89,43 +99,56 @@ macro_rules! cone_index_steady_tests {
 }
 
 cone_index_steady_tests! {
-    force_equivalent_1ms_reaches_the_predicted_steady_state: FORCE_EQ, 0.001, false;
-    force_equivalent_1ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, 0.001, true;
-    force_equivalent_16ms_reaches_the_predicted_steady_state: FORCE_EQ, 0.016, false;
-    force_equivalent_16ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, 0.016, true;
-    torque_equivalent_1ms_reaches_the_predicted_steady_state: TORQUE_EQ, 0.001, false;
-    torque_equivalent_1ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, 0.001, true;
-    torque_equivalent_16ms_reaches_the_predicted_steady_state: TORQUE_EQ, 0.016, false;
-    torque_equivalent_16ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, 0.016, true;
+    force_equivalent_1ms_reaches_the_predicted_steady_state: FORCE_EQ, (0.001, SPLIT), false;
+    force_equivalent_1ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, (0.001, SPLIT), true;
+    force_equivalent_16ms_reaches_the_predicted_steady_state: FORCE_EQ, (0.016, SPLIT), false;
+    force_equivalent_16ms_regularized_reaches_the_predicted_steady_state: FORCE_EQ, (0.016, SPLIT), true;
+    force_equivalent_16ms_single_substep_reaches_the_predicted_steady_state: FORCE_EQ, (0.016, SINGLE), false;
+    force_equivalent_16ms_single_substep_regularized_reaches_the_predicted_steady_state: FORCE_EQ, (0.016, SINGLE), true;
+    torque_equivalent_1ms_reaches_the_predicted_steady_state: TORQUE_EQ, (0.001, SPLIT), false;
+    torque_equivalent_1ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, (0.001, SPLIT), true;
+    torque_equivalent_16ms_reaches_the_predicted_steady_state: TORQUE_EQ, (0.016, SPLIT), false;
+    torque_equivalent_16ms_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, (0.016, SPLIT), true;
+    torque_equivalent_16ms_single_substep_reaches_the_predicted_steady_state: TORQUE_EQ, (0.016, SINGLE), false;
+    torque_equivalent_16ms_single_substep_regularized_reaches_the_predicted_steady_state: TORQUE_EQ, (0.016, SINGLE), true;
 }
 
-fn wong_reece_steady(dt: f32, regularized: bool) {
+/// Against the steady state at the sinkage that carries the load at the
+/// steady slip, whatever sinkage the run's spin-up reached on the way.
+fn wong_reece_steady(load: (f32, f32), step: (f32, SteppingStrategy), regularized: bool) {
     let model = wong_reece();
     // The wheel spins up for about a minute before eq. (19) holds it.
-    let rig = run_42(model, 150.0, 150.0, dt, regularized, 90.0);
-    let z = f64::from(rig.telemetry().sinkage);
-    let what = format!("Wong-Reece dt {dt} regularized {regularized}");
-    assert_steady(&rig, &model, Support::Sinkage(z), 150.0, 150.0, &what);
+    let rig = run_42(model, load, step, regularized, 90.0);
+    let what = format!("Wong-Reece {load:?} {step:?} regularized {regularized}");
+    let (t_max, pull) = (f64::from(load.0), f64::from(load.1));
+    assert_steady(&rig, &model, Support::Load(LOAD), t_max, pull, &what);
 }
 
-#[test]
-fn wong_reece_1ms_reaches_the_steady_state_at_the_sinkage_it_reached() {
-    wong_reece_steady(0.001, false);
+/// The text's 150 N m / 150 N, and Fig. 7's caption's 250 N m / 250 N.
+const TEXT: (f32, f32) = (150.0, 150.0);
+const CAPTION: (f32, f32) = (250.0, 250.0);
+
+macro_rules! wong_reece_steady_tests {
+    ($($name:ident: $load:expr, $step:expr, $regularized:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                wong_reece_steady($load, $step, $regularized);
+            }
+        )*
+    };
 }
 
-#[test]
-fn wong_reece_1ms_regularized_reaches_the_steady_state_at_the_sinkage_it_reached() {
-    wong_reece_steady(0.001, true);
-}
-
-#[test]
-fn wong_reece_16ms_reaches_the_steady_state_at_the_sinkage_it_reached() {
-    wong_reece_steady(0.016, false);
-}
-
-#[test]
-fn wong_reece_16ms_regularized_reaches_the_steady_state_at_the_sinkage_it_reached() {
-    wong_reece_steady(0.016, true);
+wong_reece_steady_tests! {
+    wong_reece_1ms_reaches_the_steady_state_that_carries_the_load: TEXT, (0.001, SPLIT), false;
+    wong_reece_1ms_regularized_reaches_the_steady_state_that_carries_the_load: TEXT, (0.001, SPLIT), true;
+    wong_reece_16ms_reaches_the_steady_state_that_carries_the_load: TEXT, (0.016, SPLIT), false;
+    wong_reece_16ms_regularized_reaches_the_steady_state_that_carries_the_load: TEXT, (0.016, SPLIT), true;
+    wong_reece_16ms_single_substep_reaches_the_steady_state_that_carries_the_load: TEXT, (0.016, SINGLE), false;
+    wong_reece_16ms_single_substep_regularized_reaches_the_steady_state_that_carries_the_load: TEXT, (0.016, SINGLE), true;
+    wong_reece_250_1ms_reaches_the_steady_state_that_carries_the_load: CAPTION, (0.001, SPLIT), false;
+    wong_reece_250_16ms_regularized_reaches_the_steady_state_that_carries_the_load: CAPTION, (0.016, SPLIT), true;
+    wong_reece_250_16ms_single_substep_regularized_reaches_the_steady_state_that_carries_the_load: CAPTION, (0.016, SINGLE), true;
 }
 
 /// The same system of forces gives the same motion (the paper's section
@@ -240,4 +263,47 @@ fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not_at_1ms()
 #[test]
 fn explicit_without_damping_oscillates_where_implicit_and_damped_do_not_at_16ms() {
     assert_explicit_oscillates_where_implicit_and_damped_do_not(0.016);
+}
+
+/// Fig. 4: the implicit runs at 1 ms and at 16 ms agree. Returns the
+/// largest differences of the 16 ms run from the 1 ms run at the same time,
+/// relative to the 1 ms run's final value: v_x over the whole run, omega
+/// after `settle` \[s\] (the first 16 ms step's traction bound, taken at
+/// rest, lets the wheel spin up before the row grips).
+fn fig4_differences(stepping: SteppingStrategy, settle: f32) -> (f32, f32) {
+    use testbed::single_wheel::{Case, ModelChoice, Scenario, run};
+    let base = Case {
+        stepping,
+        ..Case::paper(Scenario::Accel, ModelChoice::WongReece)
+    };
+    let fine = run(&Case { dt: 0.001, ..base });
+    let coarse = run(&Case { dt: 0.016, ..base });
+    let end = fine.last();
+    let (mut dv, mut dw) = (0.0f32, 0.0f32);
+    for s in &coarse.samples {
+        let k = ((s.t / 0.001).round() as usize).clamp(1, fine.samples.len()) - 1;
+        let f = fine.samples[k];
+        dv = dv.max((s.vx - f.vx).abs() / end.vx.abs());
+        if s.t > settle {
+            dw = dw.max((s.omega - f.omega).abs() / end.omega.abs());
+        }
+    }
+    (dv, dw)
+}
+
+#[test]
+fn fig4_1ms_and_16ms_runs_agree_with_split_steps() {
+    let (dv, dw) = fig4_differences(SPLIT, 0.05);
+    assert!(dv < 0.01 && dw < 0.01, "v_x {dv}, omega {dw}");
+}
+
+/// One substep of 16 ms: v_x agrees within 1%, omega within 5% from 50 ms
+/// and 1.5% from 0.5 s on (measured 0.9%, 4.8%, 1.2%): why `SplitSteps`
+/// stays the default (README).
+#[test]
+fn fig4_1ms_and_16ms_runs_agree_with_a_single_substep() {
+    let (dv, dw) = fig4_differences(SINGLE, 0.05);
+    assert!(dv < 0.01 && dw < 0.05, "v_x {dv}, omega {dw}");
+    let (_, dw) = fig4_differences(SINGLE, 0.5);
+    assert!(dw < 0.015, "omega {dw} after 0.5 s");
 }

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
-use crate::step::{Row, WheelJoints};
+use crate::step::{ExplicitPush, Row, WheelJoints};
 use crate::telemetry::WheelTelemetry;
 
 /// How the soil's reaction is applied to a wheel.
@@ -118,6 +118,7 @@ impl WheelBuilder {
             telemetry: WheelTelemetry::default(),
             joints: None,
             rows: [Row::default(); 5],
+            explicit: None,
         })
     }
 }
@@ -136,6 +137,9 @@ pub struct Wheel {
     pub(crate) joints: Option<WheelJoints>,
     /// The rows of the last pre-step, indexed by `ReactionComponent`.
     pub(crate) rows: [Row; 5],
+    /// An explicit wheel's forces since the start of the last call of
+    /// `Terramech::step`.
+    pub(crate) explicit: Option<ExplicitPush>,
 }
 
 impl Wheel {

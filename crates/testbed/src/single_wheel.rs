@@ -2,7 +2,7 @@
 //! acceleration test of 4.1 and the steady-state test of 4.2 on the
 //! [`Rig`], sampled every step.
 
-use rapier_terramech::{ApplicationMode, ReactionComponent, Regularization};
+use rapier_terramech::{ApplicationMode, ReactionComponent, Regularization, SteppingStrategy};
 use terramech::steady::{Actuation, SingleWheelSteadyState, single_wheel_steady_state};
 use terramech::{Decomposition, Model, SteadyError, Support, Wheel};
 
@@ -78,6 +78,8 @@ pub struct Case {
     pub pull: f32,
     /// Simulated time \[s\], > 0.
     pub duration: f32,
+    /// How the plugin steps Rapier.
+    pub stepping: SteppingStrategy,
 }
 
 impl Case {
@@ -103,10 +105,12 @@ impl Case {
             t_max,
             pull,
             duration,
+            stepping: SteppingStrategy::default(),
         }
     }
 
-    /// A label for legends: step, mode, regularization.
+    /// A label for legends: step, mode, regularization, and the stepping
+    /// when it is not the plugin's default.
     pub fn label(&self) -> String {
         let mode = match self.mode {
             ApplicationMode::Implicit => "implicit".to_owned(),
@@ -120,7 +124,13 @@ impl Case {
         } else {
             ""
         };
-        format!("{:.0} ms, {mode}{reg}", self.dt * 1000.0)
+        let stepping = match self.stepping {
+            s if s == SteppingStrategy::default() => String::new(),
+            SteppingStrategy::SplitSteps { steps } => format!(", {steps} split steps"),
+            SteppingStrategy::SingleSubstep => ", single substep".to_owned(),
+            SteppingStrategy::Unchanged => ", unchanged".to_owned(),
+        };
+        format!("{:.0} ms, {mode}{reg}{stepping}", self.dt * 1000.0)
     }
 }
 
@@ -185,7 +195,8 @@ pub fn run(case: &Case) -> Run {
         |w| w.mode(mode).regularization(reg),
         case.dt,
         RADIUS - static_sinkage,
-    );
+    )
+    .strategy(case.stepping);
     rig.pull = case.pull;
     let actuation = Actuation::paper(f64::from(case.t_max)).ok();
     let steps = (case.duration / case.dt).round().max(1.0) as usize;
@@ -242,15 +253,11 @@ impl Run {
         terramech::Slip::new(f64::from(s.vx), f64::from(RADIUS * s.omega), 0.0).ratio
     }
 
-    /// The steady state the foundation predicts for this run's case: at the
-    /// load for the cone index, at the sinkage the run reached for
-    /// Wong-Reece (its soil only yields, so the run keeps its deepest
-    /// sinkage).
+    /// The steady state the foundation predicts for this run's case, at the
+    /// sinkage that carries the wheel's load at the steady slip: history
+    /// free, whatever sinkage the run went through.
     pub fn prediction(&self) -> Result<SingleWheelSteadyState, SteadyError> {
-        let support = match self.case.model {
-            ModelChoice::WongReece => Support::Sinkage(f64::from(self.last().sinkage)),
-            _ => Support::Load(LOAD),
-        };
+        let support = Support::Load(LOAD);
         let actuation = Actuation::paper(f64::from(self.case.t_max))?;
         single_wheel_steady_state(
             &self.case.model.model(),

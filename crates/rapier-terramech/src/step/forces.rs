@@ -13,7 +13,7 @@ pub(crate) struct SavedForces {
 }
 
 /// The pair of bodies a wheel's reaction acts between.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ForcePair {
     pub wheel_body: RigidBodyHandle,
     pub terrain_body: RigidBodyHandle,
@@ -61,5 +61,42 @@ pub(crate) fn restore(saved: &mut Vec<SavedForces>, bodies: &mut RigidBodySet) {
             body.reset_torques(false);
             body.add_torque(saved.torque, false);
         }
+    }
+}
+
+/// An explicit wheel's forces in world space, kept so that every Rapier
+/// step a call of `Terramech::step` makes applies the forces evaluated at
+/// its start (eq. 11 at the caller's dt, whatever the stepping strategy).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ExplicitPush {
+    pub pair: ForcePair,
+    /// Normal and compaction, at the centre, and the residual torque.
+    pub centre_force: Vector,
+    pub torque: Vector,
+    /// Traction and lateral, at the contact point.
+    pub rim_force: Vector,
+    /// The centre and the contact point relative to the wheel body's
+    /// position \[m\], so that later steps push at the same points of the
+    /// wheel.
+    pub centre_offset: Vector,
+    pub rim_offset: Vector,
+}
+
+impl ExplicitPush {
+    /// Adds the forces to the bodies (see [`apply`]).
+    pub fn apply(&self, saved: &mut Vec<SavedForces>, bodies: &mut RigidBodySet) {
+        let Some(origin) = bodies.get(self.pair.wheel_body).map(|b| b.translation()) else {
+            return;
+        };
+        let (centre, rim) = (origin + self.centre_offset, origin + self.rim_offset);
+        apply(
+            saved,
+            bodies,
+            self.pair,
+            self.centre_force,
+            centre,
+            self.torque,
+        );
+        apply(saved, bodies, self.pair, self.rim_force, rim, Vector::ZERO);
     }
 }

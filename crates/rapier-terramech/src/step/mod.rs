@@ -33,6 +33,7 @@ use crate::settings::{StepTimings, TerramechSettings};
 use crate::soil::SoilSet;
 use crate::telemetry::{ReactionComponent, WheelTelemetry};
 use crate::wheel::{ApplicationMode, Wheel, WheelSet};
+pub(crate) use forces::ExplicitPush;
 use forces::{ForcePair, SavedForces};
 
 /// The plugin: soils, wheels and the per-step work.
@@ -161,15 +162,22 @@ impl Terramech {
         let stepping = self.settings.stepping;
         let params = stepping.rapier_parameters(integration_parameters);
         let mut timings = StepTimings::default();
-        for _ in 0..stepping.steps_per_call() {
+        for split in 0..stepping.steps_per_call() {
             let start = Instant::now();
-            self.pre_step(
+            // Explicit wheels evaluate once per call, at the caller's dt.
+            let explicit = if split == 0 {
+                Explicit::Evaluate
+            } else {
+                Explicit::Hold
+            };
+            self.pre_step_with(
                 &params,
                 gravity,
                 bodies,
                 colliders,
                 narrow_phase,
                 impulse_joints,
+                explicit,
             );
             let pre_step_end = Instant::now();
             let wrapped = TerramechHooks::new(&self.soils, &self.wheels, hooks);
@@ -209,6 +217,28 @@ impl Terramech {
         narrow_phase: &NarrowPhase,
         impulse_joints: &mut ImpulseJointSet,
     ) {
+        self.pre_step_with(
+            params,
+            gravity,
+            bodies,
+            colliders,
+            narrow_phase,
+            impulse_joints,
+            Explicit::Evaluate,
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn pre_step_with(
+        &mut self,
+        params: &IntegrationParameters,
+        gravity: Vector,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        narrow_phase: &NarrowPhase,
+        impulse_joints: &mut ImpulseJointSet,
+        explicit: Explicit,
+    ) {
         self.saved.clear();
         // A step of no time (a Bevy app's first frame) moves nothing, and
         // the rows' impulses would divide by zero.
@@ -238,7 +268,13 @@ impl Terramech {
                 .and_then(|c| c.parent())
                 .and_then(|h| bodies.get(h))
                 .is_some_and(|b| b.is_sleeping());
-            if !sleeping {
+            let held = match (explicit, wheel.mode, &wheel.explicit) {
+                (Explicit::Hold, ApplicationMode::Explicit { .. }, Some(push)) => Some(*push),
+                _ => None,
+            };
+            if let Some(push) = held {
+                push.apply(saved, bodies);
+            } else if !sleeping {
                 let world = WheelWorld {
                     bodies: &mut *bodies,
                     colliders,
@@ -280,6 +316,15 @@ impl Terramech {
     }
 }
 
+/// What an explicit wheel does in a pre-step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Explicit {
+    /// Evaluates its forces from the current state.
+    Evaluate,
+    /// Applies the forces evaluated at the start of the call of `step`.
+    Hold,
+}
+
 /// The solver substep of a Rapier step with `params` \[s\], through which
 /// motor impulses and force bounds convert; None unless it is > 0.
 fn substep_dt(params: &IntegrationParameters) -> Option<f32> {
@@ -317,6 +362,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         dt: context.dt,
         gravity: context.gravity,
     };
+    wheel.explicit = None;
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
     let found = contact.and_then(|c| Some((c, state::read(&c, bodies)?)));
     let Some((contact, kinematics)) = found else {
@@ -379,25 +425,30 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         }
         ApplicationMode::Explicit { .. } => {
             joints::disable(wheel, impulse_joints);
-            apply_explicit(&contact, &rows.explicit, pair, bodies, saved);
+            wheel.explicit = explicit_push(&contact, &rows.explicit, pair, bodies);
+            if let Some(push) = &wheel.explicit {
+                push.apply(saved, bodies);
+            }
         }
     }
 }
 
 /// The explicit form's forces: normal and compaction at the centre with the
 /// residual torque, traction and lateral at the contact point.
-fn apply_explicit(
+fn explicit_push(
     contact: &query::WheelContact,
     e: &rows::ExplicitForces,
     pair: ForcePair,
-    bodies: &mut RigidBodySet,
-    saved: &mut Vec<SavedForces>,
-) {
+    bodies: &RigidBodySet,
+) -> Option<ExplicitPush> {
+    let origin = bodies.get(pair.wheel_body)?.translation();
     let c = &contact.frame;
-    let centre_force = c.normal_ws * e.normal - c.forward_ws * e.compaction;
-    let spin_axis_ws = state::spin_axis_ws(contact);
-    let torque = -spin_axis_ws * e.residual_torque;
-    forces::apply(saved, bodies, pair, centre_force, contact.centre_ws, torque);
-    let rim_force = c.forward_ws * e.traction + c.lateral_ws * e.lateral;
-    forces::apply(saved, bodies, pair, rim_force, c.point_ws, Vector::ZERO);
+    Some(ExplicitPush {
+        pair,
+        centre_force: c.normal_ws * e.normal - c.forward_ws * e.compaction,
+        torque: -state::spin_axis_ws(contact) * e.residual_torque,
+        rim_force: c.forward_ws * e.traction + c.lateral_ws * e.lateral,
+        centre_offset: contact.centre_ws - origin,
+        rim_offset: c.point_ws - origin,
+    })
 }
