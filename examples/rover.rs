@@ -262,7 +262,6 @@ fn spawn_scene(
             })),
         ));
     }
-    spawn_rover(&mut commands, &heightmap, &setup);
 }
 
 /// Gives the rover's chassis and wheels meshes when they are spawned.
@@ -320,16 +319,14 @@ fn keyboard(
     );
 }
 
-#[allow(clippy::too_many_arguments)]
 fn switch_keys(
     keys: Res<ButtonInput<KeyCode>>,
     mut commands: Commands,
     mut setup: ResMut<RoverSetup>,
-    heightmap: Res<Terrain>,
     mut soils: Query<&mut SoilCollider>,
     mut wheels: Query<&mut SoilWheel>,
     rover: Query<Entity, RoverBodies>,
-    mut lowering: ResMut<Lowering>,
+    mut pending: ResMut<PendingRover>,
 ) {
     if keys.just_pressed(KeyCode::KeyM) {
         setup.model = match setup.model {
@@ -353,13 +350,7 @@ fn switch_keys(
         }
     }
     if keys.just_pressed(KeyCode::KeyR) {
-        respawn_rover(
-            &mut commands,
-            rover.iter(),
-            &heightmap,
-            &setup,
-            &mut lowering,
-        );
+        respawn_rover(&mut commands, rover.iter(), &mut pending);
     }
 }
 
@@ -391,7 +382,7 @@ fn camera_follow(
 fn hud(
     setup: Res<RoverSetup>,
     drive: Res<Drive>,
-    lowering: Res<Lowering>,
+    pending: Res<PendingRover>,
     chassis: Query<(&Velocity, &Transform), With<RoverChassis>>,
     wheels: Query<(&RoverWheel, &SoilWheelTelemetry)>,
     mut text: Query<&mut Text, With<Hud>>,
@@ -418,10 +409,10 @@ fn hud(
         position.y,
         drive.throttle,
         drive.steer,
-        if lowered(&lowering) {
-            ""
+        if pending.0 {
+            "   (waiting for the soil to load)"
         } else {
-            "   (lowering onto the soil)"
+            ""
         },
     );
     s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil\n");

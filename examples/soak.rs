@@ -113,16 +113,8 @@ fn main() -> ExitCode {
             respawns += 1;
             let respawn = |mut commands: Commands,
                            rover: Query<Entity, RoverBodies>,
-                           heightmap: Res<Terrain>,
-                           setup: Res<RoverSetup>,
-                           mut lowering: ResMut<Lowering>| {
-                respawn_rover(
-                    &mut commands,
-                    rover.iter(),
-                    &heightmap,
-                    &setup,
-                    &mut lowering,
-                );
+                           mut pending: ResMut<PendingRover>| {
+                respawn_rover(&mut commands, rover.iter(), &mut pending);
             };
             if world.run_system_once(respawn).is_err() {
                 eprintln!("{PROGRAM}: the rover could not be respawned");
@@ -132,7 +124,13 @@ fn main() -> ExitCode {
     }
     let m = *app.world().resource::<Metrics>();
     let spec = RoverSpec::default();
-    let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * GRAVITY;
+    let world = app.world_mut();
+    let gravity = world
+        .query::<&bevy_rapier3d::prelude::RapierConfiguration>()
+        .iter(world)
+        .next()
+        .map_or(0.0, |c| c.gravity.length());
+    let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * gravity;
     let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
     println!(
         "{{\"simulated_s\":{},\"steps\":{},\"commands\":{commands},\"respawns\":{respawns},\

@@ -338,26 +338,8 @@ fn nearly_rigid_soil_carries_the_rover_at_almost_no_sinkage() {
     // rover.
     let start = world.physics.bodies[rover.chassis].translation().z;
     let mut highest = start;
-    for _k in 0..240 {
+    for _ in 0..240 {
         run(&mut world, &rover, 0.0, 1, "hard soil");
-        if std::env::var("TMDBG").is_ok() {
-            let t = world
-                .plugin
-                .as_ref()
-                .unwrap()
-                .wheels
-                .iter()
-                .next()
-                .unwrap()
-                .1
-                .telemetry();
-            eprintln!(
-                "{_k} {:?} z {} vz {}",
-                t.component(ReactionComponent::Normal),
-                t.sinkage,
-                world.physics.bodies[rover.chassis].linvel().z
-            );
-        }
         highest = highest.max(world.physics.bodies[rover.chassis].translation().z);
     }
     assert!(

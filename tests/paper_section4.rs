@@ -117,7 +117,7 @@ cone_index_steady_tests! {
 /// steady slip, whatever sinkage the run's spin-up reached on the way.
 fn wong_reece_steady(load: (f32, f32), step: (f32, SteppingStrategy), regularized: bool) {
     let model = wong_reece();
-    // The wheel spins up for about a minute before eq. (19) holds it.
+    // Fig. 7's span: the run settles within about 15 s.
     let rig = run_42(model, load, step, regularized, 90.0);
     let what = format!("Wong-Reece {load:?} {step:?} regularized {regularized}");
     let (t_max, pull) = (f64::from(load.0), f64::from(load.1));

@@ -198,9 +198,18 @@ pub fn spawn_rover(
     setup: &RoverSetup,
 ) -> (Entity, [Entity; 4]) {
     let spec = RoverSpec::default();
-    let ground = heightmap.height_at(setup.start.x, setup.start.y);
     let rotation = Quat::from_rotation_y(setup.heading);
-    let base = Vec3::new(setup.start.x, ground + 0.01, setup.start.y);
+    let (hx, hz) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+    // Set down at rest on the highest ground under a wheel: that wheel
+    // touches the surface and none starts inside it.
+    let ground = [(hx, -hz), (hx, hz), (-hx, -hz), (-hx, hz)]
+        .map(|(x, z)| {
+            let p = rotation * Vec3::new(x, 0.0, z);
+            heightmap.height_at(setup.start.x + p.x, setup.start.y + p.z)
+        })
+        .into_iter()
+        .fold(f32::NEG_INFINITY, f32::max);
+    let base = Vec3::new(setup.start.x, ground, setup.start.y);
     let axle_height = spec.wheel_radius;
     let chassis_offset = Vec3::new(0.0, axle_height + 0.1, 0.0);
     let h = spec.chassis_half_extents;
@@ -215,7 +224,6 @@ pub fn spawn_rover(
             RoverChassis,
         ))
         .id();
-    let (hx, hz) = (0.5 * spec.wheelbase, 0.5 * spec.track);
     let corners = [
         Vec3::new(hx, axle_height, -hz),
         Vec3::new(hx, axle_height, hz),
@@ -263,20 +271,17 @@ pub fn spawn_rover(
 /// carry the wheel colliders).
 pub type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
 
-/// Replaces the rover's bodies `rover` by a new rover at `setup`'s start,
-/// lowered again.
+/// Despawns the rover's bodies `rover`; a new rover is set down at
+/// `setup`'s start in the next fixed step (see [`PendingRover`]).
 pub fn respawn_rover(
     commands: &mut Commands,
     rover: impl IntoIterator<Item = Entity>,
-    heightmap: &Heightmap,
-    setup: &RoverSetup,
-    lowering: &mut Lowering,
+    pending: &mut PendingRover,
 ) {
     for entity in rover {
         commands.entity(entity).despawn();
     }
-    spawn_rover(commands, heightmap, setup);
-    *lowering = Lowering::default();
+    pending.0 = true;
 }
 
 /// A wheel body's index, spin and applied force.
@@ -291,7 +296,6 @@ type WheelBody = (
 /// with the reactions on the chassis. Runs before the physics syncs.
 pub fn apply_drive(
     drive: Res<Drive>,
-    lowering: Res<Lowering>,
     mut chassis: Query<(&Transform, &Velocity, &mut ExternalForce), With<RoverChassis>>,
     mut wheels: Query<WheelBody, (With<RigidBody>, Without<RoverChassis>)>,
 ) {
@@ -299,14 +303,10 @@ pub fn apply_drive(
         return;
     };
     let axle = transform.rotation * Vec3::NEG_Z;
-    let (throttle, steer) = if lowered(&lowering) {
-        (
-            drive.throttle.clamp(-1.0, 1.0),
-            drive.steer.clamp(-1.0, 1.0),
-        )
-    } else {
-        (0.0, 0.0)
-    };
+    let (throttle, steer) = (
+        drive.throttle.clamp(-1.0, 1.0),
+        drive.steer.clamp(-1.0, 1.0),
+    );
     let motor = motor();
     let mut total = 0.0;
     for (wheel, velocity, mut force) in &mut wheels {
@@ -360,43 +360,31 @@ pub fn measure(
     }
 }
 
-/// Lowers the rover onto the soil: gravity ramps from 0 to g over
-/// [`LOWERING_SECONDS`] once the soils are registered, and again after a
-/// reset. A rover dropped onto a soil that only yields sinks to about twice
-/// its static sinkage and, in sand, bulldozes against ruts it cannot climb
-/// out of; lowered, it rests at its static sinkage.
-#[derive(Resource, Debug, Clone, Copy, Default, PartialEq)]
-pub struct Lowering {
-    /// Seconds since the rover was (re)spawned on registered soil.
-    pub elapsed: f32,
+/// Whether a rover is to be set down: at start and after a reset. It is
+/// set down at rest with its wheels on the surface once both soils are
+/// registered (before that its wheels would land on rigid ground), and the
+/// soil settles it at its static sinkage.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct PendingRover(pub bool);
+
+impl Default for PendingRover {
+    fn default() -> Self {
+        Self(true)
+    }
 }
 
-/// The lowering time \[s\].
-pub const LOWERING_SECONDS: f32 = 1.5;
-
-/// Standard gravity \[m/s^2\].
-pub const GRAVITY: f32 = 9.81;
-
-fn lower(
-    time: Res<Time>,
+/// Sets down the [`PendingRover`] once the soils are registered.
+fn set_down_rover(
+    mut commands: Commands,
     state: Res<TerramechState>,
-    mut lowering: ResMut<Lowering>,
-    mut config: Query<&mut RapierConfiguration>,
+    heightmap: Res<Terrain>,
+    setup: Res<RoverSetup>,
+    mut pending: ResMut<PendingRover>,
 ) {
-    if !soils_ready(&state) {
-        lowering.elapsed = 0.0;
-    } else {
-        lowering.elapsed += time.delta_secs();
+    if pending.0 && soils_ready(&state) {
+        spawn_rover(&mut commands, &heightmap, &setup);
+        pending.0 = false;
     }
-    let scale = (lowering.elapsed / LOWERING_SECONDS).clamp(0.0, 1.0);
-    for mut c in &mut config {
-        c.gravity = Vec3::NEG_Y * GRAVITY * scale;
-    }
-}
-
-/// Whether the rover has been lowered onto the soil and may drive.
-pub fn lowered(lowering: &Lowering) -> bool {
-    lowering.elapsed >= LOWERING_SECONDS
 }
 
 /// Whether both soils have loaded and been registered.
@@ -419,10 +407,10 @@ pub fn add_rover_physics(app: &mut App, dt: f32) {
     .insert_resource(Time::<Fixed>::from_seconds(f64::from(dt)))
     .init_resource::<Drive>()
     .init_resource::<Metrics>()
-    .init_resource::<Lowering>()
+    .init_resource::<PendingRover>()
     .add_systems(
         FixedUpdate,
-        (lower, apply_drive).before(PhysicsSet::SyncBackend),
+        (set_down_rover, apply_drive).before(PhysicsSet::SyncBackend),
     )
     .add_systems(FixedUpdate, measure.after(PhysicsSet::Writeback));
 }
@@ -442,12 +430,11 @@ fn spawn_headless_world(
     setup: Res<RoverSetup>,
 ) {
     spawn_terrain(&mut commands, &heightmap, &asset_server, setup.model);
-    spawn_rover(&mut commands, &heightmap, &setup);
 }
 
 /// A windowless app (MinimalPlugins, a manual `dt` time step) with the
 /// terrain and the rover of `setup`, stepped until the soil assets have
-/// loaded and the rover has been lowered onto them (see [`Lowering`]);
+/// loaded and the rover has been set down on them (see [`PendingRover`]);
 /// None when the assets never load.
 pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<App> {
     let mut app = App::new();
@@ -460,11 +447,12 @@ pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<
         .add_systems(Startup, spawn_headless_world);
     add_rover_physics(&mut app, dt);
     for _ in 0..1200 {
-        if lowered(app.world().resource::<Lowering>()) {
-            *app.world_mut().resource_mut::<Metrics>() = Metrics::default();
+        app.update();
+        let world = app.world_mut();
+        if world.query::<&RoverChassis>().iter(world).next().is_some() {
+            *world.resource_mut::<Metrics>() = Metrics::default();
             return Some(app);
         }
-        app.update();
     }
     None
 }

@@ -85,8 +85,9 @@ pub struct Case {
 impl Case {
     /// The paper's case for `scenario` and `model`: 1 ms, implicit, not
     /// regularized; 4.1 runs 4 s at 150 N m without pull, 4.2 runs with the
-    /// paper's T_max and F_p for 20 s (90 s for Wong-Reece, which spins up
-    /// for about a minute).
+    /// paper's T_max and F_p for 20 s (90 s for Wong-Reece, whose spin-up
+    /// digs the wheel in at high slip before it climbs back to the steady
+    /// sinkage, about 15 s).
     pub fn paper(scenario: Scenario, model: ModelChoice) -> Self {
         let (t_max, pull, duration) = match (scenario, model) {
             (Scenario::Accel, _) => (150.0, 0.0, 4.0),

@@ -259,9 +259,12 @@ fn plastic_row(
 ) -> Row {
     let h = f64::from(substep_dt);
     let implicit = p.stiffness * h;
-    let sank = f64::from((sinkage - previous.sinkage).max(0.0));
-    let sinking = if previous.dt > 0.0 {
-        sank / f64::from(previous.dt)
+    let sinking = if previous.sinkage <= 0.0 {
+        // Touching down: no sinkage to read a speed from yet, and the
+        // approach speed is the wheel's own.
+        f64::from(-k.u_normal).max(0.0)
+    } else if previous.dt > 0.0 {
+        f64::from((sinkage - previous.sinkage).max(0.0)) / f64::from(previous.dt)
     } else {
         0.0
     };
