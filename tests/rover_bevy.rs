@@ -92,3 +92,62 @@ fn skid_steering_turns_the_rover() {
     assert!(yaw < -0.3, "yaw {yaw} rad");
     assert!(m.upright);
 }
+
+/// Driven straight from the firm ground onto the loose sand at throttle
+/// 0.6, the rover keeps going, and each wheel's sinkage on the sand is
+/// within 10% of the steady state's at its load and slip (the sand's
+/// Wong-Reece model, `Model::sinkage_for_load`).
+#[test]
+fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
+    use bevy_terramech::SoilWheelTelemetry;
+    use terramech::{Model, Wheel};
+    let setup = RoverSetup {
+        start: Vec2::new(-40.0, -6.0),
+        heading: -std::f32::consts::FRAC_PI_2,
+        ..RoverSetup::default()
+    };
+    let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
+    *app.world_mut().resource_mut::<Drive>() = Drive {
+        throttle: 0.6,
+        steer: 0.0,
+    };
+    for _ in 0..(12.0 / DT) as usize {
+        app.update();
+    }
+    let world = app.world_mut();
+    let (transform, velocity) = world
+        .query_filtered::<(&Transform, &bevy_rapier3d::prelude::Velocity), With<RoverChassis>>()
+        .single(world)
+        .map(|(t, v)| (*t, *v))
+        .unwrap();
+    let soil = terramech::Soil::load(assets_dir().join("soils/loose.soil.toml")).unwrap();
+    let model = Model::WongReece(soil.wong_reece.unwrap());
+    let spec = RoverSpec::default();
+    let wheel = Wheel::new(f64::from(spec.wheel_radius), f64::from(spec.wheel_width)).unwrap();
+    let telemetry: Vec<_> = world
+        .query::<&SoilWheelTelemetry>()
+        .iter(world)
+        .map(|t| t.0)
+        .collect();
+    println!("{transform:?} {velocity:?}");
+    assert!(
+        transform.translation.z > 8.0,
+        "at {}",
+        transform.translation
+    );
+    assert!(velocity.linear.length() > 0.5, "{velocity:?}");
+    for t in telemetry {
+        let load = f64::from(
+            t.component(rapier_terramech::ReactionComponent::Normal)
+                .applied,
+        );
+        let slip = f64::from(t.slip).clamp(-1.0, 1.0);
+        let steady = model.sinkage_for_load(&wheel, load, slip).unwrap();
+        let z = f64::from(t.sinkage);
+        println!("slip {slip} load {load} sinkage {z} steady {steady}");
+        assert!(
+            (z - steady).abs() < 0.1 * steady,
+            "sinkage {z} m at slip {slip}, {load} N: steady state {steady} m"
+        );
+    }
+}

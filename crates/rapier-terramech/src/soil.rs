@@ -42,6 +42,11 @@ impl SoilSet {
         self.soils.contains_key(&collider)
     }
 
+    /// The soil colliders and their models, in no particular order.
+    pub fn iter(&self) -> impl Iterator<Item = (ColliderHandle, &Model)> {
+        self.soils.iter().map(|(handle, model)| (*handle, model))
+    }
+
     /// Number of soil colliders.
     pub fn len(&self) -> usize {
         self.soils.len()

@@ -54,20 +54,46 @@ pub(crate) fn query(
     }
     let radius = wheel.radius();
     let mut best: Option<(ContactFrame, Model)> = None;
+    let frame_with = |other: ColliderHandle| {
+        let soil_collider = colliders.get(other)?;
+        let pose = collider_pose_ws(soil_collider, bodies);
+        contact_with(other, soil_collider, &pose, centre_ws, axle_ws, radius)
+    };
+    let consider = |best: &mut Option<(ContactFrame, Model)>, other, model: &Model| {
+        if let Some(frame) = frame_with(other)
+            && best.as_ref().is_none_or(|(b, _)| deeper(&frame, b))
+        {
+            *best = Some((frame, *model));
+        }
+    };
     for pair in narrow_phase.contact_pairs_with(wheel.collider) {
         let other = if pair.collider1 == wheel.collider {
             pair.collider2
         } else {
             pair.collider1
         };
-        let (Some(model), Some(soil_collider)) = (soils.get(other), colliders.get(other)) else {
-            continue;
-        };
-        let pose = collider_pose_ws(soil_collider, bodies);
-        if let Some(frame) = contact_with(other, soil_collider, &pose, centre_ws, axle_ws, radius)
-            && best.as_ref().is_none_or(|(b, _)| frame.sinkage > b.sinkage)
-        {
-            best = Some((frame, *model));
+        if let Some(model) = soils.get(other) {
+            consider(&mut best, other, model);
+        }
+    }
+    if best.is_none() {
+        // The narrow phase pairs a collider only in the step after it
+        // came within reach (a wheel just spawned or teleported): without
+        // this, such a wheel would get no soil for a step, fall, and land
+        // spinning.
+        let reach = Aabb::new(
+            centre_ws - Vector::splat(radius),
+            centre_ws + Vector::splat(radius),
+        );
+        for (other, model) in soils.iter() {
+            let near = colliders.get(other).is_some_and(|c| {
+                c.shape()
+                    .compute_aabb(&collider_pose_ws(c, bodies))
+                    .intersects(&reach)
+            });
+            if near {
+                consider(&mut best, other, model);
+            }
         }
     }
     let (frame, model) = best?;
@@ -78,6 +104,16 @@ pub(crate) fn query(
         frame,
         model,
     })
+}
+
+/// Whether `a` is the deeper contact; equal sinkages go to the lower
+/// collider index, so that the choice does not depend on the order the
+/// soils are visited in.
+fn deeper(a: &ContactFrame, b: &ContactFrame) -> bool {
+    match a.sinkage.total_cmp(&b.sinkage) {
+        std::cmp::Ordering::Equal => a.soil.0.into_raw_parts() < b.soil.0.into_raw_parts(),
+        order => order.is_gt(),
+    }
 }
 
 /// A wheel's contact with one soil collider.
