@@ -93,10 +93,11 @@ fn main() -> ExitCode {
 }
 
 /// The scripted course: (until t [s], throttle, steer).
-const COURSE: [(f32, f32, f32); 6] = [
+const COURSE: [(f32, f32, f32); 7] = [
     (10.0, 1.0, 0.0),  // accelerate on firm ground
-    (13.0, 0.8, -0.6), // turn right, onto the loose sand (z > 0)
-    (16.0, 0.8, 0.6),  // and back to heading +x
+    (10.6, 0.2, -0.8), // turn right (skid steering turns at low throttle)
+    (17.0, 1.0, 0.0),  // onto the loose sand (z > 0)
+    (17.6, 0.2, 0.8),  // and back to heading +x
     (30.0, 1.0, 0.0),  // across the sand and up the ramp
     (34.0, 0.6, 0.8),  // turn left on the ramp
     (f32::INFINITY, 0.8, 0.0),

@@ -21,9 +21,11 @@ const DT: f32 = 1.0 / 60.0;
 /// \[m\] of the 160 m x 80 m terrain or rolls over.
 const BOUNDS: Vec2 = Vec2::new(75.0, 36.0);
 
-/// A normal force this many times the rover's weight is a fault: no drive
-/// or landing of the demo comes near it.
-const NORMAL_LIMIT_WEIGHTS: f32 = 10.0;
+/// A normal force this many times the rover's weight is a fault. The
+/// largest a drive of the demo gives is about 10 (a wheel driven at 2.7 m/s
+/// into the terrain's steep rim on the firm clay, whose rate resistance
+/// R = 1e7 Pa s/m stops it within a step).
+const NORMAL_LIMIT_WEIGHTS: f32 = 20.0;
 
 /// The demo rover driven headless (the demo's physics: 60 Hz, Wong-Reece
 /// soils, the plugin at 240 Hz) by random throttle and steering held for

@@ -97,7 +97,7 @@ fn csv_has_one_row_per_step_and_figures_are_written() {
             .lines()
             .filter(|l| l.starts_with("| fig") && !l.starts_with("| figure"))
             .count(),
-        18
+        22
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -29,16 +29,19 @@ pub const MAX_SPLIT_STEPS: u32 = 64;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SteppingStrategy {
     /// Step Rapier `steps` times at dt / `steps` with one solver substep
-    /// each, rebuilding the rows before each. The rest of the world is
+    /// each (`num_internal_pgs_iterations` raised to at least
+    /// [`SINGLE_SUBSTEP_MIN_PGS_ITERATIONS`]: with one, the offset of a
+    /// nearly rigid soil's normal row leaked into the chassis through its
+    /// wheel joints and bounced the rover), rebuilding the rows before each.
+    /// The rest of the world is
     /// solved as with Rapier's default `steps` substeps; collision detection
     /// runs `steps` times, so with 4 a step costs from about one rigid-contact
     /// step (a fleet on a heightfield, whose wheel contacts are the costly
     /// part of a rigid step, `rover_bench`) to 3.4 (one rover on a box,
     /// the `rover_step` benchmark), and event handlers see `steps` steps.
     /// The default, with 4: at 16 ms it reproduces the paper's single-wheel
-    /// claims (`tests/paper_section4.rs`), which one substep of 16 ms does
-    /// not (the yield-only soil's bound lags a whole step and the wheel
-    /// sinks deeper).
+    /// claims (`tests/paper_section4.rs`), Fig. 4's 1 ms and 16 ms runs
+    /// agreeing within 0.3%.
     SplitSteps {
         /// Rapier steps per call, in [1, [`MAX_SPLIT_STEPS`]].
         steps: u32,
@@ -50,8 +53,9 @@ pub enum SteppingStrategy {
     /// rigid-contact Rapier step where `SplitSteps { steps: 4 }` costs about
     /// one (the `rover_bench` example), but articulated chains with large
     /// mass ratios (a 10-link pendulum with a 100:1 tip mass) may lose
-    /// stability, and at 16 ms a yield-only soil's wheel sinks deeper than
-    /// with split steps.
+    /// stability. At 16 ms it reproduces the paper's steady states, but
+    /// Fig. 4's 16 ms run differs from the 1 ms one by up to 1.2% in speed
+    /// and 3.8% in spin (the first step's traction bound is taken at rest).
     SingleSubstep,
     /// The caller's integration parameters, rows built once per step: exact
     /// at small steps (1 ms), wrong for fast spin at large ones.
@@ -190,6 +194,7 @@ mod tests {
         let split = SteppingStrategy::SplitSteps { steps: 4 }.rapier_parameters(&params);
         assert_eq!(split.dt, 0.004);
         assert_eq!(split.num_solver_iterations, 1);
+        assert!(split.num_internal_pgs_iterations >= SINGLE_SUBSTEP_MIN_PGS_ITERATIONS);
         let single = SteppingStrategy::SingleSubstep.rapier_parameters(&params);
         assert_eq!((single.dt, single.num_solver_iterations), (0.016, 1));
         assert!(single.num_internal_pgs_iterations >= SINGLE_SUBSTEP_MIN_PGS_ITERATIONS);
