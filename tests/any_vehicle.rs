@@ -45,7 +45,7 @@ enum Loading {
 /// chassis, loaded as `loading` says, stepped at `dt`.
 fn load(preset: Preset, layout: Layout, g: f32, push: f32, loading: Loading, dt: f32) -> Settled {
     let model = Model::WongReece(preset.soil().wong_reece.unwrap());
-    let (mut world, _) = SoilWorld::on_soil_box(Some(model.clone()), dt, Rotation::IDENTITY);
+    let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
     let ramp = |t: f32| match loading {
         Loading::Slow => (t / 3.0).min(1.0),
         Loading::SetDown => 1.0,

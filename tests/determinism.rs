@@ -17,10 +17,12 @@ use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
 /// run `cargo test --release --test determinism` and put the hash it
-/// prints here. Last changed when the lateral telemetry took the sign of
-/// its normal x heading convention (the bodies' states are those of the
-/// previous hash, 0x15f7_de69_6411_76ba, bit for bit).
-const GOLDEN: u64 = 0x8b9d_7d5e_9096_3d3a;
+/// prints here. Last changed when the normal row stopped guessing the
+/// carried mass (its bound follows the force of the step before), gained
+/// the soil's rate resistance and the rolling climb, split steps took 4 PGS
+/// iterations, and the soil query stopped waiting a step for the narrow
+/// phase.
+const GOLDEN: u64 = 0xdd9f_95de_3748_b4b6;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);

@@ -170,6 +170,33 @@ mod tests {
     }
 
     #[test]
+    fn the_rate_resistance_is_read_or_defaults_to_the_reference() {
+        let text = Preset::DrySand.soil().to_toml();
+        assert!(!text.contains("damping_r"), "{text}");
+        let default = Soil::from_toml(&text).unwrap().wong_reece.unwrap();
+        assert_eq!(default.damping_r(), default.reference_damping_r());
+        let set = text.replace("[wong_reece]", "[wong_reece]\ndamping_r = 12345.0");
+        let soil = Soil::from_toml(&set).unwrap().wong_reece.unwrap();
+        assert_eq!(soil.damping_r(), 12345.0);
+        assert_eq!(
+            Soil::from_toml(&soil_toml(&soil)).unwrap().wong_reece,
+            Some(soil)
+        );
+        let bad = text.replace("[wong_reece]", "[wong_reece]\ndamping_r = -1.0");
+        let err = Soil::from_toml(&bad).unwrap_err().to_string();
+        assert!(err.contains("damping_r"), "{err}");
+    }
+
+    fn soil_toml(soil: &crate::WongReeceSoil) -> String {
+        Soil {
+            name: "set".to_owned(),
+            wong_reece: Some(*soil),
+            cone_index: None,
+        }
+        .to_toml()
+    }
+
+    #[test]
     fn oversized_text_is_refused() {
         let text = "#".repeat(MAX_FILE_BYTES as usize + 1);
         assert!(matches!(

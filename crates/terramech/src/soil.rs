@@ -817,4 +817,84 @@ mod tests {
         assert!((ratio.theta_m(1.0, 0.5, 0.0) - 0.275).abs() < 1e-15);
         assert_eq!(ratio.theta_m(-1.0, 0.5, 0.2), 0.2);
     }
+
+    /// The default rate resistance damps the reference wheel critically:
+    /// its static sinkage by bisection, the bearing stiffness by a
+    /// five-point stencil and the patch length from the rim geometry, all
+    /// here.
+    #[test]
+    fn the_reference_damping_is_critical_for_the_reference_wheel() {
+        let ReferenceWheel {
+            radius,
+            width,
+            mass,
+            gravity,
+        } = REFERENCE_WHEEL;
+        let wheel = Wheel::new(radius, width).unwrap();
+        for preset in [
+            Preset::Table1,
+            Preset::DrySand,
+            Preset::LeteSand,
+            Preset::HeavyClay,
+        ] {
+            let soil = preset.soil().wong_reece.unwrap();
+            let fz = |z: f64| soil.resultants(&wheel, z, 0.0).fz();
+            let (mut lo, mut hi) = (0.0, radius);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if fz(mid) < mass * gravity {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let z = 0.5 * (lo + hi);
+            let d = 1e-3 * z;
+            let k = (fz(z - 2.0 * d) - 8.0 * fz(z - d) + 8.0 * fz(z + d) - fz(z + 2.0 * d))
+                / (12.0 * d);
+            // theta_r = 0 for these presets: the patch runs from the lowest
+            // point to the entry, r sin(acos(1 - z / r)).
+            let length = radius * (1.0 - (1.0 - z / radius).powi(2)).sqrt();
+            let critical = 2.0 * (mass * k).sqrt();
+            let damping = soil.damping_r() * width * length;
+            assert!(
+                (damping - critical).abs() < 1e-3 * critical,
+                "{}: c {damping} N s/m, critical {critical} N s/m",
+                preset.name()
+            );
+        }
+    }
+
+    /// The overshoots the damping's doc quotes: a rigid-plastic bearing
+    /// F = k' z^1.5 with a rate term c u, the load released at rest,
+    /// integrated until the wheel stops.
+    #[test]
+    fn the_quoted_set_down_overshoots_follow_from_the_damping_ratio() {
+        let overshoot = |zeta: f64| {
+            let (m, w, exponent) = (1.0f64, 1.0f64, 1.5f64);
+            let k = w * exponent; // dF/dz at the static sinkage z = 1
+            let c = zeta * 2.0 * (m * k).sqrt();
+            let (mut z, mut u, h) = (0.0f64, 0.0f64, 1e-4);
+            for _ in 0..10_000_000 {
+                let a = (w - z.powf(exponent) - c * u) / m;
+                u += a * h;
+                if u <= 0.0 {
+                    break;
+                }
+                z += u * h;
+                if z > 1.0 && a.abs() < 1e-9 {
+                    break;
+                }
+            }
+            z - 1.0
+        };
+        for (zeta, quoted) in [(0.1, 0.6), (0.5, 0.12), (0.7, 0.03)] {
+            let got = overshoot(zeta);
+            assert!(
+                (got - quoted).abs() < 0.02,
+                "zeta {zeta}: {got} vs {quoted}"
+            );
+        }
+        assert!(overshoot(1.0) < 0.005);
+    }
 }
