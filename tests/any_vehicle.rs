@@ -142,25 +142,18 @@ fn assert_settles_when_set_down(preset: Preset, layout: Layout, g: f32, dt: f32)
     }
 }
 
-macro_rules! carries {
-    ($($name:ident: $preset:expr, $layout:expr, $g:expr;)*) => {$(
+/// One test per case: `$check($preset, $layout, $g)`.
+macro_rules! cases {
+    ($check:expr => $($name:ident: $preset:expr, $layout:expr, $g:expr;)*) => {$(
         #[test]
         fn $name() {
-            assert_carries_its_load($preset, $layout, $g, 0.0);
+            $check($preset, $layout, $g);
         }
     )*};
 }
 
-macro_rules! set_down {
-    ($($name:ident: $preset:expr, $layout:expr, $g:expr;)*) => {$(
-        #[test]
-        fn $name() {
-            assert_settles_when_set_down($preset, $layout, $g, DT);
-        }
-    )*};
-}
-
-carries! {
+cases! {
+    |p, l, g| assert_carries_its_load(p, l, g, 0.0) =>
     revolute_car_carries_its_load_on_table1: Preset::Table1, Layout::Revolute, EARTH;
     revolute_car_carries_its_load_on_dry_sand: Preset::DrySand, Layout::Revolute, EARTH;
     revolute_car_carries_its_load_on_sandy_loam: Preset::SandyLoam, Layout::Revolute, EARTH;
@@ -189,7 +182,8 @@ fn a_push_on_the_chassis_is_carried_too() {
     assert_carries_its_load(Preset::LeteSand, Layout::Revolute, EARTH, 6000.0);
 }
 
-set_down! {
+cases! {
+    |p, l, g| assert_settles_when_set_down(p, l, g, DT) =>
     revolute_car_set_down_settles_on_table1: Preset::Table1, Layout::Revolute, EARTH;
     revolute_car_set_down_settles_on_dry_sand: Preset::DrySand, Layout::Revolute, EARTH;
     revolute_car_set_down_settles_on_sandy_loam: Preset::SandyLoam, Layout::Revolute, EARTH;

@@ -24,9 +24,11 @@ const NORMAL_CAP_GROWTH: f32 = 2.0;
 /// load in a few steps instead of letting the soil yield for many.
 const NORMAL_CAP_GROWTH_AT_BOUND: f32 = 8.0;
 
-/// Below this forward speed \[m/s\] a wheel meets no fresh soil and the
-/// plastic normal row is hard: the rolling recovery's damping would not be
-/// finite in f32.
+/// Below this forward speed \[m/s\] a wheel counts as at rest for the
+/// plastic normal row, which is then hard: a creep of a centimetre per
+/// second brings no fresh soil under the front arc worth climbing onto
+/// within a step, and the rolling damping k l / v grows without bound as v
+/// goes to zero.
 const MIN_ROLLING_SPEED: f32 = 1e-2;
 
 /// A wheel at rest holds its full lateral capacity (it parks on a side
