@@ -31,39 +31,61 @@ impl Settled {
     }
 }
 
+/// How long the slow load takes to come on \[s\], and how long it then
+/// holds.
+const LOAD_RISE: f32 = 6.0;
+const LOAD_HOLD: f32 = 2.0;
+
 /// How the load comes onto the soil.
 #[derive(Clone, Copy, PartialEq)]
 enum Loading {
-    /// Gravity (and the push) ramp from zero over 3 s, then hold for 2 s:
-    /// the static sinkage's quasi-static load.
+    /// Gravity (and the push) rise from zero along a smoothstep over
+    /// [`LOAD_RISE`], then hold: the static sinkage's quasi-static load. A
+    /// linear ramp would not do: its end is a step in the load's rate,
+    /// which sets the car moving on its soil and springs, and a plastic
+    /// soil keeps the deepest sinkage of that overshoot (with a 3 s linear
+    /// ramp each wheel ended up to 3.4% past its final load's static
+    /// sinkage).
     Slow,
     /// The car is released at rest under full gravity and settles for 4 s.
     SetDown,
 }
 
 /// The car on `preset` under `g`, with `push` \[N\] pressing down on the
-/// chassis, loaded as `loading` says, stepped at `dt`.
-fn load(preset: Preset, layout: Layout, g: f32, push: f32, loading: Loading, dt: f32) -> Settled {
+/// chassis, loaded as `loading` says, stepped at `dt` with at least
+/// `pgs_iterations` PGS iterations.
+fn load(
+    preset: Preset,
+    layout: Layout,
+    g: f32,
+    push: f32,
+    loading: Loading,
+    dt: f32,
+    pgs_iterations: usize,
+) -> Settled {
     let model = Model::WongReece(preset.soil().wong_reece.unwrap());
     let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
     let ramp = |t: f32| match loading {
-        Loading::Slow => (t / 3.0).min(1.0),
+        Loading::Slow => {
+            let x = (t / LOAD_RISE).min(1.0);
+            x * x * (3.0 - 2.0 * x)
+        }
         Loading::SetDown => 1.0,
     };
     world.physics.gravity = Vector::new(0.0, 0.0, -g * ramp(0.0));
-    if layout == Layout::Multibody {
-        // The rows' impulse joints on multibody links converge slowly: with
-        // 4 PGS iterations a wheel sinks up to 12% past its load's static
-        // sinkage, with 16 it does not (README, guarantees).
-        world
-            .physics
-            .integration_parameters
-            .num_internal_pgs_iterations = 16;
-    }
+    // The rows' impulse joints on multibody links converge slowly: with 4
+    // PGS iterations a wheel sinks up to 12% past its load's static
+    // sinkage, with 16 it does not (README, guarantees).
+    let layout_iterations = if layout == Layout::Multibody { 16 } else { 0 };
+    let params = &mut world.physics.integration_parameters;
+    params.num_internal_pgs_iterations = params
+        .num_internal_pgs_iterations
+        .max(layout_iterations)
+        .max(pgs_iterations);
     let spec = CarSpec::default();
     let car = Car::spawn(&mut world, &spec, layout);
     let seconds = match loading {
-        Loading::Slow => 5.0,
+        Loading::Slow => LOAD_RISE + LOAD_HOLD,
         Loading::SetDown => 4.0,
     };
     for k in 0..(seconds / dt) as usize {
@@ -86,16 +108,11 @@ fn load(preset: Preset, layout: Layout, g: f32, push: f32, loading: Loading, dt:
     }
 }
 
-/// Each wheel sits within 7% of the static sinkage of the normal force it
-/// reports, and their mean within 3% of the static sinkage of the mean
-/// force; the four carry the weight and the push within 2%. A chassis on
-/// four wheels is statically indeterminate: while the load comes on, the
-/// solver's shares between the wheels wander by a few percent, and a
-/// plastic soil keeps the sinkage of the most a wheel carried. The mean's 3%: at 60 Hz the yield lags the
-/// sinkage by a step (2.6% on the Moon and on heavy clay, under 2% on the
-/// rest).
+/// Each wheel sits within 2% of the static sinkage of the normal force it
+/// reports, and so does their mean for the mean force; the four carry the
+/// weight and the push within 2%.
 fn assert_carries_its_load(preset: Preset, layout: Layout, g: f32, push: f32) {
-    let s = load(preset, layout, g, push, Loading::Slow, DT);
+    let s = load(preset, layout, g, push, Loading::Slow, DT, 0);
     let total = f64::from(CarSpec::default().mass(layout) * g + push);
     let (mut sum_z, mut sum_applied) = (0.0, 0.0);
     for k in 0..4 {
@@ -105,7 +122,7 @@ fn assert_carries_its_load(preset: Preset, layout: Layout, g: f32, push: f32) {
         let z = f64::from(t.sinkage);
         let of_load = s.model.sinkage_for_load(&s.wheel, applied, 0.0).unwrap();
         assert!(
-            (z - of_load).abs() < 0.07 * of_load,
+            (z - of_load).abs() < 0.02 * of_load,
             "wheel {k}: sinkage {z} m, static sinkage of its {applied} N {of_load} m"
         );
         sum_z += z;
@@ -120,7 +137,7 @@ fn assert_carries_its_load(preset: Preset, layout: Layout, g: f32, push: f32) {
         .sinkage_for_load(&s.wheel, sum_applied / 4.0, 0.0)
         .unwrap();
     assert!(
-        (sum_z / 4.0 - mean).abs() < 0.03 * mean,
+        (sum_z / 4.0 - mean).abs() < 0.02 * mean,
         "mean sinkage {} m, static sinkage of the mean load {mean} m",
         sum_z / 4.0
     );
@@ -128,8 +145,14 @@ fn assert_carries_its_load(preset: Preset, layout: Layout, g: f32, push: f32) {
 
 /// Released at rest, each wheel settles within 10% of the static sinkage
 /// of a quarter of the weight.
-fn assert_settles_when_set_down(preset: Preset, layout: Layout, g: f32, dt: f32) {
-    let s = load(preset, layout, g, 0.0, Loading::SetDown, dt);
+fn assert_settles_when_set_down(
+    preset: Preset,
+    layout: Layout,
+    g: f32,
+    dt: f32,
+    pgs_iterations: usize,
+) {
+    let s = load(preset, layout, g, 0.0, Loading::SetDown, dt, pgs_iterations);
     let quarter = f64::from(CarSpec::default().mass(layout) * g) / 4.0;
     let nominal = s.model.sinkage_for_load(&s.wheel, quarter, 0.0).unwrap();
     for k in 0..4 {
@@ -183,7 +206,7 @@ fn a_push_on_the_chassis_is_carried_too() {
 }
 
 cases! {
-    |p, l, g| assert_settles_when_set_down(p, l, g, DT) =>
+    |p, l, g| assert_settles_when_set_down(p, l, g, DT, 0) =>
     revolute_car_set_down_settles_on_table1: Preset::Table1, Layout::Revolute, EARTH;
     revolute_car_set_down_settles_on_dry_sand: Preset::DrySand, Layout::Revolute, EARTH;
     revolute_car_set_down_settles_on_sandy_loam: Preset::SandyLoam, Layout::Revolute, EARTH;
@@ -202,9 +225,20 @@ cases! {
     upright_car_set_down_settles_on_mars: Preset::DrySand, Layout::SprungUpright, MARS;
 }
 
+/// Heavy clay bears the car at 0.7 mm. Set down at 60 Hz with the
+/// plugin's 4 PGS iterations, the solver does not stop the 1200 kg chassis
+/// through its 20 kg wheels within a split step: the wheel is held while
+/// the chassis falls on it, the joint's correction then pushes the wheel
+/// into the clay, and a plastic soil keeps that. It ends at 1.57 times the
+/// static sinkage; with 16 iterations 1.29, with 64 and 256 1.07: what is
+/// left then is the soil law's. At 1 ms the joint's error per step is
+/// small.
 #[test]
 fn heavy_clay_set_down_settles_at_1ms() {
-    // Its 0.7 mm static sinkage is reached within one 60 Hz step, where the
-    // bearing's period is four of them: see the README's guarantees.
-    assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, 0.001);
+    assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, 0.001, 0);
+}
+
+#[test]
+fn heavy_clay_set_down_settles_at_60_hz_when_the_solver_converges() {
+    assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, DT, 64);
 }
