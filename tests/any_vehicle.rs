@@ -230,9 +230,9 @@ cases! {
 /// through its 20 kg wheels within a split step: the wheel is held while
 /// the chassis falls on it, the joint's correction then pushes the wheel
 /// into the clay, and a plastic soil keeps that. It ends at 1.57 times the
-/// static sinkage; with 16 iterations 1.29, with 64 and 256 1.07: what is
-/// left then is the soil law's. At 1 ms the joint's error per step is
-/// small.
+/// static sinkage; with 16 iterations 1.29, with 64 and 256 1.07, of
+/// which 5 points are the first contact's normal bound (README, measured
+/// limits). At 1 ms the joint's error per step is small.
 #[test]
 fn heavy_clay_set_down_settles_at_1ms() {
     assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, 0.001, 0);
