@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
-use crate::step::{ExplicitPush, Row, WheelJoints};
+use crate::step::{ExplicitPush, Row, WheelJoints, YieldMemory};
 use crate::telemetry::WheelTelemetry;
 
 /// How the soil's reaction is applied to a wheel.
@@ -146,6 +146,7 @@ impl WheelBuilder {
             telemetry: WheelTelemetry::default(),
             joints: None,
             rows: [Row::default(); 5],
+            yield_memory: YieldMemory::default(),
             explicit: None,
         })
     }
@@ -165,6 +166,8 @@ pub struct Wheel {
     pub(crate) joints: Option<WheelJoints>,
     /// The rows of the last pre-step, indexed by `ReactionComponent`.
     pub(crate) rows: [Row; 5],
+    /// What the soil under it yielded to, for the next pre-step.
+    pub(crate) yield_memory: YieldMemory,
     /// An explicit wheel's forces since the start of the last call of
     /// `Terramech::step`.
     pub(crate) explicit: Option<ExplicitPush>,

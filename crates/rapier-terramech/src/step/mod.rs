@@ -25,7 +25,7 @@ use std::time::Instant;
 use rapier3d::prelude::*;
 
 pub(crate) use joints::WheelJoints;
-pub(crate) use rows::Row;
+pub(crate) use rows::{Row, YieldMemory};
 
 use crate::TerramechError;
 use crate::hooks::TerramechHooks;
@@ -361,6 +361,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         sinkage: wheel.telemetry.sinkage,
         dt: context.dt,
         gravity: context.gravity,
+        memory: wheel.yield_memory,
     };
     wheel.explicit = None;
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
@@ -405,6 +406,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     );
     wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
     wheel.rows = rows.rows;
+    wheel.yield_memory = rows.memory;
     let pair = ForcePair {
         wheel_body: contact.body,
         terrain_body,

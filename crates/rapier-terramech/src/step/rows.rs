@@ -5,6 +5,7 @@
 
 use super::evaluate::Evaluation;
 use super::joints::LAYOUT;
+use super::report::AT_BOUND_TOLERANCE;
 use super::state::Kinematics;
 use crate::settings::TerramechSettings;
 use crate::telemetry::ReactionComponent;
@@ -24,6 +25,14 @@ const NORMAL_CAP_GROWTH: f32 = 2.0;
 /// residual above cannot feed itself, and the bound catches up with the
 /// load in a few steps instead of letting the soil yield for many.
 const NORMAL_CAP_GROWTH_AT_BOUND: f32 = 8.0;
+
+/// The time over which a hard normal row drives a wheel back out of sinkage
+/// the soil did not yield to, in solver substeps: the residual of a solve
+/// is removed over a few substeps, as Rapier removes a contact's
+/// penetration, and no faster, since a correction within one substep asks
+/// the few iterations for an impulse they do not deliver either (one
+/// substep launched the rover on a nearly rigid soil by 19 mm).
+const YIELD_CORRECTION_SUBSTEPS: f32 = 4.0;
 
 /// Below this forward speed \[m/s\] a wheel counts as at rest for the
 /// plastic normal row, which is then hard: a creep of a centimetre per
@@ -105,6 +114,8 @@ pub(crate) struct Rows {
     pub explicit: ExplicitForces,
     /// The lateral force the shear law gives \[N\], along normal x heading.
     pub lateral_desired: f32,
+    /// What the soil has yielded to, for the next step.
+    pub memory: YieldMemory,
 }
 
 /// The soil's normal law at the wheel's sinkage, for the normal row.
@@ -161,6 +172,44 @@ pub(crate) struct PreviousStep {
     pub dt: f32,
     /// The magnitude of the world's gravity \[m/s^2\].
     pub gravity: f32,
+    /// What the soil under the wheel had yielded to.
+    pub memory: YieldMemory,
+}
+
+/// What a plastic soil under a wheel at rest has yielded to. A hard normal
+/// row below its bound holds the wheel exactly in the solution of the
+/// step, so a wheel that sank while its row applied less than the soil's
+/// bound was moved by the solver's residual (a light wheel under a heavy
+/// body whose joint the few iterations do not resolve, or the bound held
+/// below the soil's by [`NORMAL_CAP_GROWTH`]), not by the soil yielding:
+/// that sinkage is not kept.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct YieldMemory {
+    /// The sinkage the soil yielded to \[m\].
+    pub yield_sinkage: f32,
+    /// The soil's own bound on the step's hard normal row before the cap
+    /// \[N\]; 0 when the row was damped or elastic, whose every sinkage
+    /// is the soil's law.
+    pub hold_bound: f32,
+}
+
+impl PreviousStep {
+    /// The sinkage the soil has yielded to, now that the wheel is at
+    /// `sinkage` \[m\]: all of it after a step whose hard row reached the
+    /// soil's bound or was not hard, else what it had yielded to before, or
+    /// less where the wheel rose. A wheel that was not on the soil keeps
+    /// the sinkage it meets it with: nothing tells a wheel placed in the
+    /// soil from one that sank into it (`tests/rolling.rs` digs the paper's
+    /// wheel in at twice its static sinkage, and it stays).
+    fn yield_sinkage(&self, sinkage: f32) -> f32 {
+        let bound = self.memory.hold_bound;
+        let yielded = self.normal >= bound - AT_BOUND_TOLERANCE * bound.max(1.0);
+        if self.sinkage <= 0.0 || yielded {
+            sinkage
+        } else {
+            self.memory.yield_sinkage.min(sinkage)
+        }
+    }
 }
 
 /// The rows (and explicit forces) of one wheel.
@@ -173,9 +222,17 @@ pub(crate) fn rows(
     substep_dt: f32,
     previous: &PreviousStep,
 ) -> Rows {
+    let yield_sinkage = previous.yield_sinkage(e.sinkage);
     let bearing = match e.soil.bearing {
         Bearing::Elastic(row) => row,
-        Bearing::Plastic(plastic) => plastic_row(&plastic, e.sinkage, k, substep_dt, previous),
+        Bearing::Plastic(plastic) => {
+            plastic_row(&plastic, e.sinkage, yield_sinkage, k, substep_dt, previous)
+        }
+    };
+    let hard_plastic = matches!(e.soil.bearing, Bearing::Plastic(_)) && bearing.damping == 0.0;
+    let memory = YieldMemory {
+        yield_sinkage,
+        hold_bound: if hard_plastic { bearing.upper } else { 0.0 },
     };
     let growth = if previous.normal_at_bound {
         NORMAL_CAP_GROWTH_AT_BOUND
@@ -231,6 +288,7 @@ pub(crate) fn rows(
         rows,
         explicit,
         lateral_desired: e.soil.lateral as f32,
+        memory,
     }
 }
 
@@ -248,6 +306,11 @@ pub(crate) fn rows(
 ///   v (z - z_e) / l, leaving its rut over the relaxation length l, and
 ///   k h keeps the climb implicit in the position at large steps.
 ///
+/// A wheel at rest deeper than `yield_sinkage`, the sinkage the soil
+/// yielded to ([`YieldMemory`]), is driven back up to it over
+/// [`YIELD_CORRECTION_SUBSTEPS`]: with a hard row the target velocity is
+/// that rise.
+///
 /// The sinking speed is read from the sinkage, not from the velocity Rapier
 /// reports after a step, which is not always the one that moved the bodies
 /// (with joints, the solver's velocity pass after the position update can
@@ -259,6 +322,7 @@ pub(crate) fn rows(
 fn plastic_row(
     p: &Plastic,
     sinkage: f32,
+    yield_sinkage: f32,
     k: &Kinematics,
     substep_dt: f32,
     previous: &PreviousStep,
@@ -293,7 +357,8 @@ fn plastic_row(
         Row {
             lower: 0.0,
             upper,
-            ..Row::default()
+            damping: 0.0,
+            target: (sinkage - yield_sinkage).max(0.0) / (YIELD_CORRECTION_SUBSTEPS * substep_dt),
         }
     }
 }
@@ -426,6 +491,10 @@ mod tests {
         sinkage: 0.049,
         dt: 0.01,
         gravity: 9.81,
+        memory: YieldMemory {
+            yield_sinkage: 0.049,
+            hold_bound: 0.0,
+        },
     };
 
     fn run(e: &Evaluation, k: &Kinematics, mode: ApplicationMode, substep_dt: f32) -> Rows {
@@ -504,6 +573,43 @@ mod tests {
             (0.0, 0.0, 0.0)
         );
         assert!((normal.upper - upper).abs() < 1e-3, "{normal:?}");
+    }
+
+    #[test]
+    fn a_wheel_moved_by_the_solver_into_soil_that_held_rises_back() {
+        let e = evaluation(500.0);
+        let h = 0.004;
+        let after = |normal: f32, yield_sinkage: f32| {
+            let previous = PreviousStep {
+                normal,
+                memory: YieldMemory {
+                    yield_sinkage,
+                    hold_bound: 500.0,
+                },
+                ..PREVIOUS
+            };
+            let settings = TerramechSettings::default();
+            let (mode, reg) = (ApplicationMode::Implicit, Regularization::default());
+            rows(&e, &at(0.0, 0.0), mode, reg, &settings, h, &previous)
+        };
+        // 400 N of a 500 N bound: the soil held, so the millimetre the wheel
+        // went down from 49 mm is taken back over the correction's substeps.
+        let held = after(400.0, 0.049);
+        let rise = 0.001 / (YIELD_CORRECTION_SUBSTEPS * h);
+        assert!((held.rows[0].target - rise).abs() < 1e-4 * rise, "{held:?}");
+        assert_eq!(held.memory.yield_sinkage, 0.049);
+        // At the bound the soil yielded: the wheel stays at 50 mm.
+        let yielded = after(500.0, 0.049);
+        assert_eq!(yielded.rows[0].target, 0.0);
+        assert_eq!(yielded.memory.yield_sinkage, 0.05);
+        // What the next step compares its force with: the soil's bound,
+        // F_n plus (c + k h) s as above.
+        let soil_bound = 500.0 + (400.0 + 2.0e4 * 0.004) * 0.1;
+        assert!((yielded.memory.hold_bound - soil_bound).abs() < 1e-3);
+        // A wheel above what the soil yielded to is not pushed further up.
+        let above = after(400.0, 0.06);
+        assert_eq!(above.rows[0].target, 0.0);
+        assert_eq!(above.memory.yield_sinkage, 0.05);
     }
 
     #[test]
