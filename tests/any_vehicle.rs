@@ -225,14 +225,19 @@ cases! {
     upright_car_set_down_settles_on_mars: Preset::DrySand, Layout::SprungUpright, MARS;
 }
 
-/// Heavy clay bears the car at 0.7 mm. Set down at 60 Hz with the
+/// Heavy clay bears the car at 0.7 mm, where a joint's error of a tenth
+/// of a millimetre is a seventh of the sinkage. Set down at 60 Hz with the
 /// plugin's 4 PGS iterations, the solver does not stop the 1200 kg chassis
 /// through its 20 kg wheels within a split step: the wheel is held while
-/// the chassis falls on it, the joint's correction then pushes the wheel
-/// into the clay, and a plastic soil keeps that. It ends at 1.57 times the
-/// static sinkage; with 16 iterations 1.29, with 64 and 256 1.07, of
-/// which 5 points are the first contact's normal bound (README, measured
-/// limits). At 1 ms the joint's error per step is small.
+/// the chassis falls on it, and the joint's correction pushes the wheel
+/// into the clay a step later. Before the soil's yield was integrated from
+/// the force it bore, the plastic soil kept that sinkage: 1.57 times the
+/// static sinkage with 4 iterations, 1.29 with 16, 1.07 with 64.
+#[test]
+fn heavy_clay_set_down_settles_at_60_hz() {
+    assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, DT, 0);
+}
+
 #[test]
 fn heavy_clay_set_down_settles_at_1ms() {
     assert_settles_when_set_down(Preset::HeavyClay, Layout::Revolute, EARTH, 0.001, 0);

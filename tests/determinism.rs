@@ -20,7 +20,7 @@ use testbed::world::SoilWorld;
 /// prints here. Last changed when the lateral force became Ishigami's
 /// with combined slip and the lateral row regularized, braked rows got
 /// their signs, and the contact became the cylinder's.
-const GOLDEN: u64 = 0x6919_c454_04c6_46fc;
+const GOLDEN: u64 = 0x8c6f_3862_a1b1_5646;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);

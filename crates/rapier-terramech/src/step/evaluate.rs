@@ -161,10 +161,11 @@ fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip, side: SideS
     };
     let angles = resultants.angles;
     let params = soil.params();
-    // F_n grows as z^(n + 1/2) at shallow sinkage (pressure as z^n over an
-    // arc whose length grows as sqrt z) and more slowly deeper down.
+    // F_n grows as z^(n + 1/2) at shallow sinkage and more slowly deeper
+    // down.
+    let exponent = params.n + 0.5;
     let stiffness = if sinkage > 0.0 {
-        (params.n + 1.0) * normal / sinkage
+        (exponent + 0.5) * normal / sinkage
     } else {
         0.0
     };
@@ -175,6 +176,7 @@ fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip, side: SideS
         bearing: Bearing::Plastic(Plastic {
             force: normal,
             stiffness,
+            exponent,
             rate_damping: soil.damping_r() * geometry.width() * patch_length,
             relaxation_length: r * angles.theta_f.sin(),
         }),

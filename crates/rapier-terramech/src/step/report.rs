@@ -10,7 +10,7 @@ use crate::telemetry::{ComponentTelemetry, WheelTelemetry};
 /// An applied value within this fraction of a bound's magnitude (and at
 /// least this many newtons) sits at the bound: the solver's few iterations
 /// leave a residual of that order.
-pub(crate) const AT_BOUND_TOLERANCE: f32 = 1e-3;
+const AT_BOUND_TOLERANCE: f32 = 1e-3;
 
 /// The telemetry of a wheel whose rows were just built; applied values
 /// follow after the step.

@@ -5,7 +5,6 @@
 
 use super::evaluate::Evaluation;
 use super::joints::LAYOUT;
-use super::report::AT_BOUND_TOLERANCE;
 use super::state::Kinematics;
 use crate::settings::TerramechSettings;
 use crate::telemetry::ReactionComponent;
@@ -151,6 +150,9 @@ pub(crate) struct Plastic {
     pub force: f64,
     /// An upper estimate of dF_n/dz \[N/m\].
     pub stiffness: f64,
+    /// The exponent of F_n's growth with sinkage at shallow sinkage, n +
+    /// 1/2 (pressure as z^n over an arc whose length grows as sqrt z).
+    pub exponent: f64,
     /// The rate resistance R b l \[N s/m\] of the patch.
     pub rate_damping: f64,
     /// The distance \[m\] over which a rolling wheel leaves its rut for
@@ -176,38 +178,59 @@ pub(crate) struct PreviousStep {
     pub memory: YieldMemory,
 }
 
-/// What a plastic soil under a wheel at rest has yielded to. A hard normal
-/// row below its bound holds the wheel exactly in the solution of the
-/// step, so a wheel that sank while its row applied less than the soil's
-/// bound was moved by the solver's residual (a light wheel under a heavy
-/// body whose joint the few iterations do not resolve, or the bound held
-/// below the soil's by [`NORMAL_CAP_GROWTH`]), not by the soil yielding:
-/// that sinkage is not kept.
+/// What a plastic soil under a wheel at rest has yielded to.
+///
+/// The rate resistance makes the soil viscoplastic: under a force F above
+/// the static bearing F_n(z_y) of the sinkage z_y it has yielded to, it
+/// yields at dz_y/dt = (F - F_n(z_y)) / (R b l + k dt), the rate law of
+/// Chrono's SCM damping R read for the yield (k dt takes the yield's
+/// position at the step's end, as an implicit spring's is). The yield is
+/// integrated from the force the solver applied, not read from where the
+/// wheel went: a hard row below its bound holds the wheel exactly in the
+/// step's solution, so sinkage beyond z_y is the residual of a solve that
+/// did not converge (a light wheel under a heavy body whose joint the few
+/// iterations do not resolve: the wheel is held while the body falls on
+/// it, and the joint's correction pushes the wheel in a step later), or of
+/// a bound held below the soil's by [`NORMAL_CAP_GROWTH`]. The row drives
+/// that sinkage back out ([`plastic_row`]), and the wheel's sinkage at
+/// rest is the soil law's, whatever the solver's iterations.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct YieldMemory {
-    /// The sinkage the soil yielded to \[m\].
+    /// The sinkage z_y the soil yielded to \[m\].
     pub yield_sinkage: f32,
-    /// The soil's own bound on the step's hard normal row before the cap
-    /// \[N\]; 0 when the row was damped or elastic, whose every sinkage
-    /// is the soil's law.
-    pub hold_bound: f32,
+    /// Whether the step's normal row was a plastic soil's hard row; after
+    /// any other (rolling, elastic, off the soil) the wheel's sinkage is
+    /// the soil's.
+    pub hard: bool,
 }
 
 impl PreviousStep {
     /// The sinkage the soil has yielded to, now that the wheel is at
-    /// `sinkage` \[m\]: all of it after a step whose hard row reached the
-    /// soil's bound or was not hard, else what it had yielded to before, or
-    /// less where the wheel rose. A wheel that was not on the soil keeps
-    /// the sinkage it meets it with: nothing tells a wheel placed in the
+    /// `sinkage` \[m\] on a soil whose law there is `bearing`: what it had
+    /// yielded to, and as much again as the step's force drove it to yield
+    /// ([`YieldMemory`]), no deeper than the wheel. A wheel that was not
+    /// on a hard row keeps its sinkage: nothing tells a wheel placed in the
     /// soil from one that sank into it (`tests/rolling.rs` digs the paper's
     /// wheel in at twice its static sinkage, and it stays).
-    fn yield_sinkage(&self, sinkage: f32) -> f32 {
-        let bound = self.memory.hold_bound;
-        let yielded = self.normal >= bound - AT_BOUND_TOLERANCE * bound.max(1.0);
-        if self.sinkage <= 0.0 || yielded {
-            sinkage
+    fn yield_sinkage(&self, sinkage: f32, bearing: &Bearing) -> f32 {
+        let Bearing::Plastic(p) = bearing else {
+            return sinkage;
+        };
+        if self.sinkage <= 0.0 || !self.memory.hard || sinkage <= 0.0 {
+            return sinkage;
+        }
+        let z = f64::from(sinkage);
+        let held = f64::from(self.memory.yield_sinkage).min(z);
+        // F_n grows as z^(n + 1/2) at shallow sinkage; the residual is a
+        // small part of it, over which the power law is the model's.
+        let bearing_held = p.force * (held / z).powf(p.exponent);
+        let resistance = p.rate_damping + p.stiffness * f64::from(self.dt);
+        let excess = (f64::from(self.normal) - bearing_held).max(0.0);
+        let yielded = held + excess / resistance * f64::from(self.dt);
+        if yielded.is_finite() {
+            yielded.min(z) as f32
         } else {
-            self.memory.yield_sinkage.min(sinkage)
+            sinkage
         }
     }
 }
@@ -222,17 +245,16 @@ pub(crate) fn rows(
     substep_dt: f32,
     previous: &PreviousStep,
 ) -> Rows {
-    let yield_sinkage = previous.yield_sinkage(e.sinkage);
+    let yield_sinkage = previous.yield_sinkage(e.sinkage, &e.soil.bearing);
     let bearing = match e.soil.bearing {
         Bearing::Elastic(row) => row,
         Bearing::Plastic(plastic) => {
             plastic_row(&plastic, e.sinkage, yield_sinkage, k, substep_dt, previous)
         }
     };
-    let hard_plastic = matches!(e.soil.bearing, Bearing::Plastic(_)) && bearing.damping == 0.0;
     let memory = YieldMemory {
         yield_sinkage,
-        hold_bound: if hard_plastic { bearing.upper } else { 0.0 },
+        hard: matches!(e.soil.bearing, Bearing::Plastic(_)) && bearing.damping == 0.0,
     };
     let growth = if previous.normal_at_bound {
         NORMAL_CAP_GROWTH_AT_BOUND
@@ -478,6 +500,7 @@ mod tests {
     fn plastic_at(force: f64) -> Plastic {
         Plastic {
             force,
+            exponent: 1.0,
             stiffness: 2.0 * force / 0.05,
             rate_damping: 400.0,
             relaxation_length: 0.1,
@@ -493,7 +516,7 @@ mod tests {
         gravity: 9.81,
         memory: YieldMemory {
             yield_sinkage: 0.049,
-            hold_bound: 0.0,
+            hard: false,
         },
     };
 
@@ -576,15 +599,17 @@ mod tests {
     }
 
     #[test]
-    fn a_wheel_moved_by_the_solver_into_soil_that_held_rises_back() {
+    fn the_soil_yields_by_its_rate_law_and_the_solvers_residual_is_taken_back() {
+        // The wheel is at 50 mm; the soil had yielded to 49 mm, where it
+        // bears F_n(49 mm) = 500 (49 / 50)^1 = 490 N (exponent 1 here).
         let e = evaluation(500.0);
         let h = 0.004;
-        let after = |normal: f32, yield_sinkage: f32| {
+        let after = |normal: f32, yield_sinkage: f32, hard: bool| {
             let previous = PreviousStep {
                 normal,
                 memory: YieldMemory {
                     yield_sinkage,
-                    hold_bound: 500.0,
+                    hard,
                 },
                 ..PREVIOUS
             };
@@ -592,24 +617,37 @@ mod tests {
             let (mode, reg) = (ApplicationMode::Implicit, Regularization::default());
             rows(&e, &at(0.0, 0.0), mode, reg, &settings, h, &previous)
         };
-        // 400 N of a 500 N bound: the soil held, so the millimetre the wheel
-        // went down from 49 mm is taken back over the correction's substeps.
-        let held = after(400.0, 0.049);
-        let rise = 0.001 / (YIELD_CORRECTION_SUBSTEPS * h);
-        assert!((held.rows[0].target - rise).abs() < 1e-4 * rise, "{held:?}");
+        let rise = |r: &Rows| r.rows[0].target * YIELD_CORRECTION_SUBSTEPS * h;
+        // 400 N is under the 490 N it bears: it did not yield, and the
+        // millimetre the wheel went down is taken back.
+        let held = after(400.0, 0.049, true);
         assert_eq!(held.memory.yield_sinkage, 0.049);
-        // At the bound the soil yielded: the wheel stays at 50 mm.
-        let yielded = after(500.0, 0.049);
-        assert_eq!(yielded.rows[0].target, 0.0);
-        assert_eq!(yielded.memory.yield_sinkage, 0.05);
-        // What the next step compares its force with: the soil's bound,
-        // F_n plus (c + k h) s as above.
-        let soil_bound = 500.0 + (400.0 + 2.0e4 * 0.004) * 0.1;
-        assert!((yielded.memory.hold_bound - soil_bound).abs() < 1e-3);
-        // A wheel above what the soil yielded to is not pushed further up.
-        let above = after(400.0, 0.06);
-        assert_eq!(above.rows[0].target, 0.0);
-        assert_eq!(above.memory.yield_sinkage, 0.05);
+        assert!((rise(&held) - 0.001).abs() < 1e-7, "{held:?}");
+        // 520 N yields it at (520 - 490) / (c + k dt) = 30 / (400 + 2e4 *
+        // 0.01) m/s for the step's 10 ms: 0.5 mm.
+        let yielded = after(520.0, 0.049, true);
+        let expected = 0.049 + 30.0 / 600.0 * 0.01;
+        assert!((yielded.memory.yield_sinkage - expected).abs() < 1e-7);
+        assert!((rise(&yielded) - (0.05 - expected)).abs() < 1e-7);
+        // More force yields it no deeper than the wheel went.
+        let pressed = after(2000.0, 0.049, true);
+        assert_eq!(
+            (pressed.memory.yield_sinkage, pressed.rows[0].target),
+            (0.05, 0.0)
+        );
+        // A wheel above what the soil had yielded to is not pushed further up.
+        let above = after(400.0, 0.06, true);
+        assert_eq!(
+            (above.memory.yield_sinkage, above.rows[0].target),
+            (0.05, 0.0)
+        );
+        // After a rolling (damped) row the wheel's sinkage is the soil's.
+        let rolled = after(400.0, 0.049, false);
+        assert_eq!(
+            (rolled.memory.yield_sinkage, rolled.rows[0].target),
+            (0.05, 0.0)
+        );
+        assert!(rolled.memory.hard);
     }
 
     #[test]
