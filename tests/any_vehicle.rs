@@ -73,15 +73,8 @@ fn load(
         Loading::SetDown => 1.0,
     };
     world.physics.gravity = Vector::new(0.0, 0.0, -g * ramp(0.0));
-    // The rows' impulse joints on multibody links converge slowly: with 4
-    // PGS iterations a wheel sinks up to 12% past its load's static
-    // sinkage, with 16 it does not (README, guarantees).
-    let layout_iterations = if layout == Layout::Multibody { 16 } else { 0 };
     let params = &mut world.physics.integration_parameters;
-    params.num_internal_pgs_iterations = params
-        .num_internal_pgs_iterations
-        .max(layout_iterations)
-        .max(pgs_iterations);
+    params.num_internal_pgs_iterations = params.num_internal_pgs_iterations.max(pgs_iterations);
     let spec = CarSpec::default();
     let car = Car::spawn(&mut world, &spec, layout);
     let seconds = match loading {
