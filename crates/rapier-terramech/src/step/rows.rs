@@ -222,8 +222,13 @@ impl PreviousStep {
         let z = f64::from(sinkage);
         let held = f64::from(self.memory.yield_sinkage).min(z);
         // F_n grows as z^(n + 1/2) at shallow sinkage; the residual is a
-        // small part of it, over which the power law is the model's.
-        let bearing_held = p.force * (held / z).powf(p.exponent);
+        // small part of it, over which the power law is the model's. A
+        // wheel with no residual (most steps at rest) needs no power.
+        let bearing_held = if held < z {
+            p.force * (held / z).powf(p.exponent)
+        } else {
+            p.force
+        };
         let resistance = p.rate_damping + p.stiffness * f64::from(self.dt);
         let excess = (f64::from(self.normal) - bearing_held).max(0.0);
         let yielded = held + excess / resistance * f64::from(self.dt);
