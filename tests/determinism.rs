@@ -17,10 +17,10 @@ use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
 /// run `cargo test --release --test determinism` and put the hash it
-/// prints here. Last changed when the lateral force became Ishigami's
-/// with combined slip and the lateral row regularized, braked rows got
-/// their signs, and the contact became the cylinder's.
-const GOLDEN: u64 = 0x8c6f_3862_a1b1_5646;
+/// prints here. Last changed when the plugin's Wong-Reece integrals moved
+/// to f32 lanes, with the rim sinkage and the shear displacement taken
+/// from each node's angle behind the entry.
+const GOLDEN: u64 = 0xf5ce_0dcf_d160_dd8d;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);

@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 
+use foldhash::fast::FixedState;
 use rapier3d::prelude::ColliderHandle;
 use terramech::Model;
 
@@ -12,7 +13,7 @@ use terramech::Model;
 /// world; a wheel touching several uses the one it sinks deepest into.
 #[derive(Debug, Clone, Default)]
 pub struct SoilSet {
-    soils: HashMap<ColliderHandle, Model>,
+    soils: HashMap<ColliderHandle, Model, FixedState>,
 }
 
 impl SoilSet {

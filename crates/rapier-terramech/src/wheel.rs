@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 
+use foldhash::fast::FixedState;
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
@@ -228,7 +229,7 @@ struct Slot {
 pub struct WheelSet {
     slots: Vec<Slot>,
     free: Vec<u32>,
-    by_collider: HashMap<ColliderHandle, WheelHandle>,
+    by_collider: HashMap<ColliderHandle, WheelHandle, FixedState>,
 }
 
 impl WheelSet {

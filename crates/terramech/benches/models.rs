@@ -27,6 +27,20 @@ fn models(c: &mut Criterion) {
             wong_reece.resultants_with_side_slip(&wheel, black_box(0.02), black_box(0.2), side)
         })
     });
+    // What the Rapier plugin evaluates: the same in f32 lanes.
+    c.bench_function("wong_reece_lateral_table1_f32", |b| {
+        b.iter(|| {
+            wong_reece.resultants_with_side_slip_f32(&wheel, black_box(0.02), black_box(0.2), side)
+        })
+    });
+    c.bench_function("wong_reece_lateral_dry_sand", |b| {
+        b.iter(|| dry_sand.resultants_with_side_slip(&wheel, black_box(0.02), black_box(0.2), side))
+    });
+    c.bench_function("wong_reece_lateral_dry_sand_f32", |b| {
+        b.iter(|| {
+            dry_sand.resultants_with_side_slip_f32(&wheel, black_box(0.02), black_box(0.2), side)
+        })
+    });
     let lunar = Preset::LunarRegolith.soil().wong_reece.unwrap();
     c.bench_function("wong_reece_lateral_lunar_regolith", |b| {
         b.iter(|| lunar.resultants_with_side_slip(&wheel, black_box(0.02), black_box(0.2), side))

@@ -28,6 +28,7 @@ pub mod cone_index;
 pub mod error;
 #[cfg(feature = "serde")]
 pub mod file;
+mod lanes;
 mod quadrature;
 pub mod reaction;
 mod roots;

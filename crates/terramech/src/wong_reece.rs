@@ -14,14 +14,15 @@
 //! can give a falling or even negative F_z there; an engine must bound the
 //! normal force below by zero.
 
-use wide::{CmpGe, CmpGt, f64x2};
+use wide::{f32x4, f64x2};
 
+use crate::lanes::Lanes;
 use crate::quadrature::{NODES, NODES_14, WEIGHTS, WEIGHTS_14};
 use crate::reaction::GroundReaction;
 use crate::roots::brent;
 use crate::slip::Slip;
 use crate::soil::WongReeceSoil;
-use crate::trig::sin_cos_arc;
+use crate::trig::{ArcTrig, arc_trig};
 use crate::wheel::Wheel;
 
 /// The contact arc's angles \[rad\], from the downward vertical, positive
@@ -168,10 +169,14 @@ impl WongReeceSoil {
         if !(angles.theta_r..=angles.theta_f).contains(&theta) {
             return 0.0;
         }
-        let equivalent = rear_mapping(angles, f64x2::splat(theta));
-        Integrand::new(self, wheel, angles, slip, None)
-            .sigma(sin_cos_arc(equivalent).1)
-            .to_array()[0]
+        let (behind_entry, behind_exit) = (
+            f64x2::splat(angles.theta_f - theta),
+            f64x2::splat(theta - angles.theta_r),
+        );
+        let equivalent = equivalent_behind_entry(angles, behind_entry, behind_exit);
+        Integrand::<f64x2>::new(self, wheel, angles, slip, None)
+            .sigma(arc_trig(equivalent))
+            .first()
     }
 
     /// Shear displacement j(theta) \[m\] of the soil under a wheel at `slip`:
@@ -188,28 +193,23 @@ impl WongReeceSoil {
     /// Janosi-Hanamoto shear stress \[Pa\] at normal stress `sigma` \[Pa\] and
     /// shear displacement `j` \[m\].
     pub fn shear_stress(&self, sigma: f64, j: f64) -> f64 {
-        self.shear_stress_x2(f64x2::splat(sigma), f64x2::splat(j))
-            .to_array()[0]
+        let (sigma, j) = (f64x2::splat(sigma), f64x2::splat(j));
+        self.sheared(self.strength(sigma), j).first()
     }
 
-    /// [`WongReeceSoil::shear_stress`] at two points.
-    fn shear_stress_x2(&self, sigma: f64x2, j: f64x2) -> f64x2 {
-        self.sheared_x2(self.strength_x2(sigma), j)
-    }
-
-    /// The Mohr-Coulomb strength c + sigma tan(phi) \[Pa\] at two points.
-    fn strength_x2(&self, sigma: f64x2) -> f64x2 {
-        sigma.mul_add(
-            f64x2::splat(self.tan_phi()),
-            f64x2::splat(self.params().cohesion),
-        )
+    /// The Mohr-Coulomb strength c + sigma tan(phi) \[Pa\] at a vector of
+    /// points.
+    #[inline(always)]
+    fn strength<L: Lanes>(&self, sigma: L) -> L {
+        sigma.mul_add(L::splat(self.tan_phi()), L::splat(self.params().cohesion))
     }
 
     /// Janosi-Hanamoto shear \[Pa\] of `strength` at shear displacement `j`.
-    fn sheared_x2(&self, strength: f64x2, j: f64x2) -> f64x2 {
+    #[inline(always)]
+    fn sheared<L: Lanes>(&self, strength: L, j: L) -> L {
         // 1 - exp(-x) rather than -exp_m1(-x): the absolute error stays at
         // rounding, all the resultants need.
-        let sheared = f64x2::ONE - (-j.abs() / f64x2::splat(self.params().shear_modulus_k)).exp();
+        let sheared = L::ONE - (-j.abs() / L::splat(self.params().shear_modulus_k)).exp();
         (strength * sheared).copysign(j)
     }
 
@@ -253,7 +253,7 @@ impl WongReeceSoil {
     /// assert!(r.fz() > 0.0 && r.fx() > 0.0 && r.t_tau > 0.0);
     /// ```
     pub fn resultants(&self, wheel: &Wheel, sinkage: f64, slip: f64) -> WongReeceResultants {
-        self.integrate(wheel, sinkage, slip, None)
+        self.integrate::<f64x2>(wheel, sinkage, slip, None)
     }
 
     /// The resultants of a wheel that also slips sideways, with the lateral
@@ -292,10 +292,28 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate(wheel, sinkage, slip, Some(side))
+        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side))
     }
 
-    fn integrate(
+    /// [`Self::resultants_with_side_slip`] in single precision, four nodes
+    /// at a time: for engines whose solver is f32 anyway (the Rapier
+    /// plugin), at a bit over half the cost. The integrands round to f32
+    /// (6e-8 relative per operation) but lose no digits to cancellation,
+    /// so the resultants keep within 1e-4 of the adaptive reference, as the
+    /// f64 ones do, over the same sweep down to a sinkage of 4e-4 r
+    /// (`tests/wong_reece_accuracy.rs`; worst 2.9e-5 for both, the rule's
+    /// own error).
+    pub fn resultants_with_side_slip_f32(
+        &self,
+        wheel: &Wheel,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+    ) -> WongReeceResultants {
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side))
+    }
+
+    fn integrate<L: Lanes>(
         &self,
         wheel: &Wheel,
         sinkage: f64,
@@ -310,8 +328,8 @@ impl WongReeceSoil {
             };
         }
         let slip = slip.clamp(-1.0, 1.0);
-        let integrand = Integrand::new(self, wheel, &angles, slip, side);
-        let mut acc = Sums::default();
+        let integrand = Integrand::<L>::new(self, wheel, &angles, slip, side);
+        let mut acc = Sums([L::ZERO; 8]);
         let mut cuts = [angles.theta_m; 5];
         let mut count = 1;
         for root in shear_reversals(&angles, slip).into_iter().flatten() {
@@ -367,26 +385,32 @@ impl WongReeceSoil {
             .equivalent(wheel.radius())
     }
 
-    /// sigma = k(b) zeta^n \[Pa\] at two rim points sunk by `zeta` \[m\].
-    fn pressure_x2(modulus: f64, n: f64, zeta: f64x2) -> f64x2 {
-        let zeta = zeta.max(f64x2::ZERO);
+    /// sigma = k(b) zeta^n \[Pa\] at a vector of rim points sunk by `zeta`
+    /// \[m\].
+    #[inline(always)]
+    fn pressure<L: Lanes>(modulus: f64, n: f64, zeta: L) -> L {
+        let zeta = zeta.max(L::ZERO);
         // n = 1 (a linear soil, as in the paper's Table 1) is common and
         // exact without a power; otherwise exp(n ln zeta), zero where zeta
         // is (ln gives -inf or NaN there, which the blend drops).
         let power = if n == 1.0 {
             zeta
         } else {
-            zeta.cmp_gt(f64x2::ZERO)
-                .blend((f64x2::splat(n) * zeta.ln()).exp(), f64x2::ZERO)
+            zeta.where_gt(L::ZERO, (L::splat(n) * zeta.ln()).exp(), L::ZERO)
         };
-        f64x2::splat(modulus) * power
+        L::splat(modulus) * power
     }
 }
 
-/// The angles whose rim sinkage gives the normal stress at `theta`: theta
-/// itself in front of theta_m; behind it, Wong and Reece's linear mapping of
-/// [theta_r, theta_m] onto [theta_f, theta_m].
-fn rear_mapping(angles: &ContactAngles, theta: f64x2) -> f64x2 {
+/// How far behind the entry, theta_f - theta_e, is the angle theta_e whose
+/// rim sinkage gives the normal stress at a node `behind_entry`
+/// (theta_f - theta) and `behind_exit` (theta - theta_r) from the arc's
+/// ends: the node itself in front of theta_m; behind it, Wong and Reece's
+/// linear mapping of [theta_r, theta_m] onto [theta_f, theta_m]. Both
+/// distances come from the rule's parametrization, where they do not
+/// cancel.
+#[inline(always)]
+fn equivalent_behind_entry<L: Lanes>(angles: &ContactAngles, behind_entry: L, behind_exit: L) -> L {
     let ContactAngles {
         theta_f,
         theta_m,
@@ -394,17 +418,14 @@ fn rear_mapping(angles: &ContactAngles, theta: f64x2) -> f64x2 {
     } = *angles;
     // Where theta_m = theta_r the division gives inf or NaN, in lanes the
     // blend does not take.
-    let behind = f64x2::splat(theta_f)
-        - (theta - f64x2::splat(theta_r)) / f64x2::splat(theta_m - theta_r)
-            * f64x2::splat(theta_f - theta_m);
-    theta.cmp_ge(f64x2::splat(theta_m)).blend(theta, behind)
+    let mapped = behind_exit * L::splat((theta_f - theta_m) / (theta_m - theta_r));
+    L::splat(theta_f - theta_m).where_ge(behind_entry, behind_entry, mapped)
 }
 
 /// Running sums of the integrals per unit r b (r^2 b for T_tau, 1 for the
-/// bulldozing), two lanes each: F_sigma_x, F_sigma_z, F_tau_x, F_tau_z,
+/// bulldozing), a vector each: F_sigma_x, F_sigma_z, F_tau_x, F_tau_z,
 /// T_tau, strength, F_tau_y, bulldozing.
-#[derive(Default)]
-struct Sums([f64x2; 8]);
+struct Sums<L>([L; 8]);
 
 /// v / (r omega) at `slip`: 1 - i driving, 1 / (1 + i) braking, held to
 /// [`MAX_TRAVEL_RATIO`].
@@ -449,9 +470,13 @@ impl SideTerms {
     }
 }
 
-/// The integrands of eqs. (3)-(5) for one wheel state, evaluated at two
-/// nodes at a time.
-struct Integrand<'a> {
+/// The integrands of eqs. (3)-(5) for one wheel state, evaluated a vector of
+/// nodes at a time. A node is given by x = theta_f - theta, its distance
+/// behind the entry: the rim sinkage r (cos theta - cos theta_f) and the
+/// shear displacement are small differences of O(1) terms at a shallow
+/// sinkage or a small slip, and are taken here from x's [`ArcTrig`]
+/// without cancelling.
+struct Integrand<'a, L> {
     soil: &'a WongReeceSoil,
     angles: ContactAngles,
     radius: f64,
@@ -459,12 +484,15 @@ struct Integrand<'a> {
     cos_f: f64,
     /// v / (r omega).
     rolling: f64,
+    /// 1 - (v / r omega) cos(theta_f).
+    unrolled_cos_f: f64,
     modulus: f64,
     n: f64,
     side: Option<SideTerms>,
+    lanes: std::marker::PhantomData<L>,
 }
 
-impl<'a> Integrand<'a> {
+impl<'a, L: Lanes> Integrand<'a, L> {
     fn new(
         soil: &'a WongReeceSoil,
         wheel: &Wheel,
@@ -472,48 +500,62 @@ impl<'a> Integrand<'a> {
         slip: f64,
         side: Option<SideSlip>,
     ) -> Self {
-        // The same sine and cosine as at the nodes: at theta_f the rim
-        // sinkage must be exactly zero, or a small n turns rounding into
-        // stress.
-        let (sin_f, cos_f) = sin_cos_arc(f64x2::splat(angles.theta_f));
+        let (sin_f, cos_f) = angles.theta_f.sin_cos();
         let n = soil.sinkage_exponent(slip);
+        let rolling = travel_ratio(slip);
+        // (1 - rho) + rho vers(theta_f): 1 - rho is the slip itself for a
+        // driven wheel, where rho cos(theta_f) is nearly 1.
+        let vers_f = 2.0 * (0.5 * angles.theta_f).sin().powi(2);
         Self {
             soil,
             angles: *angles,
             radius: wheel.radius(),
-            sin_f: sin_f.to_array()[0],
-            cos_f: cos_f.to_array()[0],
-            rolling: travel_ratio(slip),
+            sin_f,
+            cos_f,
+            rolling,
+            unrolled_cos_f: (1.0 - rolling) + rolling * vers_f,
             modulus: soil.params().pressure.modulus(wheel.width(), n),
             n,
             side: side.map(|side| SideTerms::new(soil, wheel.radius(), slip, side)),
+            lanes: std::marker::PhantomData,
         }
     }
 
-    /// sigma at angles whose rim sinkage is that of `equivalent_cos`.
-    fn sigma(&self, equivalent_cos: f64x2) -> f64x2 {
-        let zeta = f64x2::splat(self.radius) * (equivalent_cos - f64x2::splat(self.cos_f));
-        WongReeceSoil::pressure_x2(self.modulus, self.n, zeta)
+    /// The rim sinkage r (cos theta - cos theta_f) at x = theta_f - theta
+    /// \[m\]: r (sin theta_f sin x - cos theta_f vers x).
+    #[inline(always)]
+    fn rim_sinkage(&self, x: &ArcTrig<L>) -> L {
+        let splat = L::splat;
+        splat(self.radius) * splat(self.sin_f).mul_add(x.sin, -(splat(self.cos_f) * x.vers))
     }
 
-    /// Adds `weight` times the integrands at `theta` (with its sine and
-    /// cosine), where the normal stress is `sigma`.
-    fn add(
-        &self,
-        acc: &mut Sums,
-        theta: f64x2,
-        (sin, cos): (f64x2, f64x2),
-        sigma: f64x2,
-        weight: f64x2,
-    ) {
-        let splat = f64x2::splat;
-        let behind_entry = splat(self.angles.theta_f) - theta;
-        let j =
-            splat(self.radius) * (behind_entry - splat(self.rolling) * (splat(self.sin_f) - sin));
-        let strength = self.soil.strength_x2(sigma);
+    /// sigma at the angle `equivalent` behind the entry.
+    #[inline(always)]
+    fn sigma(&self, equivalent: ArcTrig<L>) -> L {
+        WongReeceSoil::pressure(self.modulus, self.n, self.rim_sinkage(&equivalent))
+    }
+
+    /// Adds `weight` times the integrands at `behind_entry` = theta_f - theta
+    /// (with its [`ArcTrig`]), where the normal stress is `sigma`.
+    // Inlined into the node loops, as are the stresses, so that the wheel's
+    // constants are splatted once per evaluation rather than per node
+    // vector (criterion, f32 on dry sand: 371 ns, 413 ns when called).
+    #[inline(always)]
+    fn add(&self, acc: &mut Sums<L>, behind_entry: L, x: ArcTrig<L>, sigma: L, weight: L) {
+        let splat = L::splat;
+        let (sin_f, cos_f) = (splat(self.sin_f), splat(self.cos_f));
+        let cos_x = L::ONE - x.vers;
+        let sin = sin_f.mul_add(cos_x, -(cos_f * x.sin));
+        let cos = cos_f.mul_add(cos_x, sin_f * x.sin);
+        // (theta_f - theta) - rho (sin theta_f - sin theta), with
+        // sin theta_f - sin theta = cos theta_f sin x + sin theta_f vers x.
+        let j = splat(self.radius)
+            * (x.x_minus_sin + splat(self.unrolled_cos_f) * x.sin
+                - splat(self.rolling) * sin_f * x.vers);
+        let strength = self.soil.strength(sigma);
         let [sx, sz, tx, tz, tt, st, ty, dz] = &mut acc.0;
         let tau = match &self.side {
-            None => self.soil.sheared_x2(strength, j),
+            None => self.soil.sheared(strength, j),
             Some(side) => {
                 let j_y = splat(side.j_y_rate) * behind_entry;
                 let (sx_k, sy_k) = (j * splat(side.inv_k), j_y * splat(side.inv_ky));
@@ -521,12 +563,11 @@ impl<'a> Integrand<'a> {
                 let length = j.mul_add(j, j_y * j_y).sqrt();
                 // Along the displacement; where it vanishes so does the
                 // stress (the division gives NaN there, the blend drops it).
-                let per_length = length
-                    .cmp_gt(f64x2::ZERO)
-                    .blend(strength * (f64x2::ONE - (-s).exp()) / length, f64x2::ZERO);
+                let per_length =
+                    length.where_gt(L::ZERO, strength * (L::ONE - (-s).exp()) / length, L::ZERO);
                 *ty += weight * per_length * j_y;
                 if let Some((dozing_c, dozing_gamma)) = side.dozing {
-                    let h = (splat(self.radius) * (cos - splat(self.cos_f))).max(f64x2::ZERO);
+                    let h = self.rim_sinkage(&x).max(L::ZERO);
                     let r_b = h * splat(dozing_gamma).mul_add(h, splat(dozing_c));
                     *dz += weight * r_b * (splat(self.radius) - h * cos);
                 }
@@ -544,14 +585,23 @@ impl<'a> Integrand<'a> {
 
     /// Adds the integral over [lo, hi], on which the integrands are smooth,
     /// by the 16-point rule after theta = lo + (hi - lo)(3 t^2 - 2 t^3).
-    fn add_piece(&self, acc: &mut Sums, lo: f64, hi: f64) {
-        let (lo, len) = (f64x2::splat(lo), f64x2::splat(hi - lo));
-        for (t, w) in NODES.chunks_exact(2).zip(WEIGHTS.chunks_exact(2)) {
-            let (t, w) = (f64x2::new([t[0], t[1]]), f64x2::new([w[0], w[1]]));
-            let theta = lo + len * t * t * (f64x2::splat(3.0) - f64x2::splat(2.0) * t);
-            let weight = w * len * f64x2::splat(6.0) * t * (f64x2::ONE - t);
-            let sigma = self.sigma(sin_cos_arc(rear_mapping(&self.angles, theta)).1);
-            self.add(acc, theta, sin_cos_arc(theta), sigma, weight);
+    fn add_piece(&self, acc: &mut Sums<L>, lo: f64, hi: f64) {
+        let ContactAngles {
+            theta_f, theta_r, ..
+        } = self.angles;
+        let len = L::splat(hi - lo);
+        let (past_hi, past_lo) = (L::splat(theta_f - hi), L::splat(lo - theta_r));
+        for (t, w) in nodes::<L>(&NODES, &WEIGHTS) {
+            let u = L::ONE - t;
+            // s = 3 t^2 - 2 t^3 and 1 - s = (1 - t)^2 (1 + 2 t).
+            let s = t * t * (L::splat(3.0) - L::splat(2.0) * t);
+            let rest = u * u * (L::ONE + L::splat(2.0) * t);
+            let weight = w * len * L::splat(6.0) * t * u;
+            let behind_entry = len.mul_add(rest, past_hi);
+            let behind_exit = len.mul_add(s, past_lo);
+            let equivalent = equivalent_behind_entry(&self.angles, behind_entry, behind_exit);
+            let sigma = self.sigma(arc_trig(equivalent));
+            self.add(acc, behind_entry, arc_trig(behind_entry), sigma, weight);
         }
     }
 
@@ -559,30 +609,45 @@ impl<'a> Integrand<'a> {
     /// with one normal stress per node pair: the rear mapping is linear, so
     /// the rear point theta_m - (theta_m - theta_r) s(t) maps onto the front
     /// point theta_m + (theta_f - theta_m) s(t) and the two share sigma.
-    fn add_mirrored_pieces(&self, acc: &mut Sums) {
+    /// Behind the entry they are (theta_f - theta_m)(1 - s) and
+    /// (theta_f - theta_m) + (theta_m - theta_r) s.
+    fn add_mirrored_pieces(&self, acc: &mut Sums<L>) {
         let ContactAngles {
             theta_f,
             theta_m,
             theta_r,
         } = self.angles;
-        let (front, rear) = (
-            f64x2::splat(theta_f - theta_m),
-            f64x2::splat(theta_m - theta_r),
-        );
-        let theta_m = f64x2::splat(theta_m);
-        for (t, w) in NODES_14.chunks_exact(2).zip(WEIGHTS_14.chunks_exact(2)) {
-            let (t, w) = (f64x2::new([t[0], t[1]]), f64x2::new([w[0], w[1]]));
-            let u = f64x2::ONE - t;
-            let s = t * t * (f64x2::splat(6.0) - f64x2::splat(8.0) * t + f64x2::splat(3.0) * t * t);
-            let jacobian = w * f64x2::splat(12.0) * t * u * u;
-            let theta = theta_m + front * s;
-            let sin_cos = sin_cos_arc(theta);
-            let sigma = self.sigma(sin_cos.1);
-            self.add(acc, theta, sin_cos, sigma, jacobian * front);
-            let theta = theta_m - rear * s;
-            self.add(acc, theta, sin_cos_arc(theta), sigma, jacobian * rear);
+        let (front, rear) = (L::splat(theta_f - theta_m), L::splat(theta_m - theta_r));
+        for (t, w) in nodes::<L>(&NODES_14, &WEIGHTS_14) {
+            let u = L::ONE - t;
+            // s = t^2 (6 - 8 t + 3 t^2) and 1 - s = (1 - t)^3 (1 + 3 t).
+            let s = t * t * (L::splat(6.0) - L::splat(8.0) * t + L::splat(3.0) * t * t);
+            let rest = u * u * u * (L::ONE + L::splat(3.0) * t);
+            let jacobian = w * L::splat(12.0) * t * u * u;
+            let behind_entry = front * rest;
+            let x = arc_trig(behind_entry);
+            let sigma = self.sigma(x);
+            self.add(acc, behind_entry, x, sigma, jacobian * front);
+            let behind_entry = rear.mul_add(s, front);
+            self.add(
+                acc,
+                behind_entry,
+                arc_trig(behind_entry),
+                sigma,
+                jacobian * rear,
+            );
         }
     }
+}
+
+/// A rule's nodes and weights, a vector at a time; a last vector that the
+/// rule does not fill is padded with t = 1/2 (finite everywhere) of weight
+/// zero.
+fn nodes<'r, L: Lanes>(nodes: &'r [f64], weights: &'r [f64]) -> impl Iterator<Item = (L, L)> + 'r {
+    nodes
+        .chunks(L::WIDTH)
+        .zip(weights.chunks(L::WIDTH))
+        .map(|(t, w)| (L::padded(t, 0.5), L::padded(w, 0.0)))
 }
 
 /// The angles inside (theta_r, theta_f) where the shear displacement

@@ -8,7 +8,9 @@ use std::f64::consts::FRAC_PI_2;
 mod common;
 
 use common::Reference;
-use terramech::{Preset, SideSlip, SlipSinkage, Wheel, WongReeceParams, WongReeceSoil};
+use terramech::{
+    Preset, SideSlip, SlipSinkage, Wheel, WongReeceParams, WongReeceResultants, WongReeceSoil,
+};
 
 fn as_array(soil: &WongReeceSoil, wheel: &Wheel, z: f64, slip: f64) -> [f64; 6] {
     let r = soil.resultants(wheel, z, slip);
@@ -27,6 +29,24 @@ fn as_array(soil: &WongReeceSoil, wheel: &Wheel, z: f64, slip: f64) -> [f64; 6] 
 /// rho_d = 1600 kg/m^3, n1 = 0.3, on Earth and the Moon.
 #[test]
 fn side_slip_within_1e4_of_adaptive_reference() {
+    side_slip_against_reference(WongReeceSoil::resultants_with_side_slip, 1e-4);
+}
+
+/// The same in f32 lanes, what the Rapier plugin evaluates, down to the
+/// sinkage of a nearly rigid soil (4e-4 r, where r (cos theta - cos theta_f)
+/// loses the most digits to f32's cosines near 1).
+#[test]
+fn side_slip_in_f32_within_1e4_of_adaptive_reference() {
+    side_slip_against_reference(WongReeceSoil::resultants_with_side_slip_f32, 1e-4);
+}
+
+type SideSlipResultants = fn(&WongReeceSoil, &Wheel, f64, f64, SideSlip) -> WongReeceResultants;
+
+/// The worst error of `evaluate` against the adaptive reference over the
+/// presets, two wheels, sinkages from 4e-4 r to 0.8 r, driving and braking
+/// slips and side slips under three gravities, below `bound` relative to
+/// each integrand's L1 norm.
+fn side_slip_against_reference(evaluate: SideSlipResultants, bound: f64) {
     let wheels = [Wheel::paper(), Wheel::new(0.1, 0.05).unwrap()];
     let mut worst = Worst::default();
     for preset in Preset::ALL {
@@ -39,7 +59,7 @@ fn side_slip_within_1e4_of_adaptive_reference() {
         };
         let soil = WongReeceSoil::new(params).unwrap();
         for wheel in &wheels {
-            for z_fraction in [0.003, 0.05, 0.25, 0.8] {
+            for z_fraction in [4e-4, 0.003, 0.05, 0.25, 0.8] {
                 for slip in [-0.6, -0.1, 0.0, 0.2, 0.6, 1.0] {
                     for (tan_beta, gravity) in
                         [(-0.4, 9.81), (0.02, 1.62), (0.3, 9.81), (3.0, 3.71)]
@@ -49,7 +69,7 @@ fn side_slip_within_1e4_of_adaptive_reference() {
                             tan_angle: tan_beta,
                             gravity,
                         };
-                        let got = soil.resultants_with_side_slip(wheel, z, slip, side);
+                        let got = evaluate(&soil, wheel, z, slip, side);
                         let reference =
                             Reference::with_side_slip(&params, wheel, z, slip, tan_beta, gravity);
                         let (planar, planar_l1) = reference.resultants();
@@ -83,7 +103,7 @@ fn side_slip_within_1e4_of_adaptive_reference() {
             }
         }
     }
-    worst.assert_below(1e-4);
+    worst.assert_below(bound);
 }
 
 /// The worst relative error over a sweep, and where.

@@ -138,10 +138,16 @@ fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip, side: SideS
     let geometry = inputs.geometry;
     let r = geometry.radius();
     let sinkage = f64::from(inputs.sinkage);
-    let resultants = soil.resultants_with_side_slip(geometry, sinkage, slip.ratio, side);
+    // f32 lanes: the rows are f32, and the integrals then cost about half.
+    let resultants = soil.resultants_with_side_slip_f32(geometry, sinkage, slip.ratio, side);
     let desired = resultants.equivalent(r).mirrored(slip.direction);
     let full_slip = if needs_full_slip(inputs.regularization) {
-        soil.reaction(geometry, sinkage, full_slip_ratio(slip))
+        let straight = SideSlip {
+            tan_angle: 0.0,
+            ..side
+        };
+        soil.resultants_with_side_slip_f32(geometry, sinkage, full_slip_ratio(slip), straight)
+            .equivalent(r)
             .mirrored(slip.direction)
     } else {
         desired

@@ -222,10 +222,11 @@ impl PreviousStep {
         let z = f64::from(sinkage);
         let held = f64::from(self.memory.yield_sinkage).min(z);
         // F_n grows as z^(n + 1/2) at shallow sinkage; the residual is a
-        // small part of it, over which the power law is the model's. A
-        // wheel with no residual (most steps at rest) needs no power.
+        // small part of it, over which the power law is the model's (in
+        // f32, as the rows are: half the cost of f64's). A wheel with no
+        // residual (most steps at rest) needs no power.
         let bearing_held = if held < z {
-            p.force * (held / z).powf(p.exponent)
+            p.force * f64::from((held as f32 / sinkage).powf(p.exponent as f32))
         } else {
             p.force
         };
