@@ -19,9 +19,9 @@ pub(crate) trait Lanes:
 {
     /// Nodes per vector.
     const WIDTH: usize;
-    /// How many terms of sin's and cos's Taylor series reach the lanes'
-    /// precision on |x| <= pi/2 (the first term left out is below half an
-    /// ulp of 1).
+    /// How many terms of sin's and cos's Taylor series are taken on
+    /// |x| <= pi/2: the first term left out is below 4e-14 in f64 (as
+    /// accurate as the quadrature needs) and half an ulp of 1 in f32.
     const SIN_TERMS: usize;
     const COS_TERMS: usize;
     const ZERO: Self;
