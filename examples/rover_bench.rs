@@ -22,15 +22,15 @@ const PROGRAM: &str = "rover_bench";
 
 /// Lanes across the terrain (along y) and the spacing of the grid \[m\]:
 /// 1000 rovers fill 50 columns of 20 lanes, with room to drive for a few
-/// seconds before the columns close up or reach the terrain's end.
+/// seconds before the columns close up or reach the terrain's end. Every
+/// rover starts on the flat ground inside the rim (`assets/terrain`), whose
+/// 45 degree slopes rise from |y| = 34 m and from x = -74 m: a first column
+/// on the rim sent its rovers down the slope before the timed steps (the
+/// lone rover of `--rovers 1` started in the rim's corner).
 const LANES: usize = 20;
-const LANE_SPACING: f32 = 3.8;
+const LANE_SPACING: f32 = 3.2;
 const COLUMN_SPACING: f32 = 2.6;
-const FIRST_COLUMN_X: f32 = -76.0;
-
-/// The constant drive torque on every wheel \[N m\]: moderate, so that the
-/// rovers on rigid contacts stay on the terrain for the whole benchmark.
-const DRIVE_TORQUE: f32 = 25.0;
+const FIRST_COLUMN_X: f32 = -72.0;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum SteppingArg {
@@ -45,8 +45,8 @@ enum SteppingArg {
 }
 
 /// Microseconds per 60 Hz step of N rovers like the demo's (chassis on four
-/// driven wheels, firm and loose Wong-Reece soil on the demo's
-/// heightfield), with the soil plugin at its default settings and with
+/// wheels driven at full throttle by the demo's motors, firm and loose
+/// Wong-Reece soil on the demo's heightfield), with the soil plugin at its default settings and with
 /// rigid contacts (friction 0.8, Rapier's default integration parameters),
 /// stepped interleaved in one process.
 ///
@@ -183,7 +183,13 @@ impl Fleet {
         let rovers = (0..count)
             .map(|k| {
                 let x = FIRST_COLUMN_X + (k / LANES) as f32 * COLUMN_SPACING;
-                let y = ((k % LANES) as f32 - (LANES - 1) as f32 / 2.0) * LANE_SPACING;
+                // Lanes alternate between the firm half (y > 0) and the
+                // loose one, outwards from the soils' boundary at y = 0, so
+                // that a lone rover starts on the firm ground as the demo's
+                // does and any fleet has as many rovers on either soil.
+                let lane = k % LANES;
+                let side = if lane.is_multiple_of(2) { 1.0 } else { -1.0 };
+                let y = side * (0.5 + (lane / 2) as f32) * LANE_SPACING;
                 let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
                 let ground = [(0.0, 0.0), (hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
                     .into_iter()
@@ -198,7 +204,11 @@ impl Fleet {
 
     fn step(&mut self) {
         for rover in &self.rovers {
-            rover.drive(&mut self.world.physics.bodies, [DRIVE_TORQUE; 4]);
+            // The demo's motors hold the rigid rovers to a rover's pace; a
+            // constant torque low enough to do that (25 N m) does not turn
+            // a wheel on the loose sand, and every rover there stood still.
+            let torques = rover.motor_torques(&self.world.physics.bodies, 1.0);
+            rover.drive(&mut self.world.physics.bodies, torques);
         }
         self.world.step();
     }

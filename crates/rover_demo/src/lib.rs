@@ -9,7 +9,7 @@ use bevy_rapier3d::prelude::*;
 use bevy_terramech::{ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechState};
 use rapier_terramech::{ApplicationMode, Regularization};
 
-pub use testbed::rover::RoverSpec;
+pub use testbed::rover::{RoverSpec, motor, motor_torque};
 pub use testbed::terrain::{
     Heightmap, SoilRegion, TERRAIN_HEIGHT, TERRAIN_X, TERRAIN_Z, assets_dir,
 };
@@ -20,13 +20,6 @@ pub struct Terrain(pub Heightmap);
 
 /// The ramp climbs from x = 20 m to x = 50 m at 15 degrees.
 pub const RAMP_START_X: f32 = 20.0;
-/// The wheel motors: the paper's eq. (19) law with full torque up to
-/// 8 rad/s (2.2 m/s rolling) falling to zero at 12 rad/s (3.4 m/s), so the
-/// rover keeps a rover's pace.
-pub fn motor() -> terramech::steady::Actuation {
-    terramech::steady::Actuation::new(250.0, 8.0, 12.0).expect("the motor law is valid")
-}
-
 /// The heights of `rows` (z indices) of `heightmap` as a heightfield
 /// collider and a render mesh, both centred on the rows' middle.
 fn region_collider_and_mesh(
@@ -307,14 +300,12 @@ pub fn apply_drive(
         drive.throttle.clamp(-1.0, 1.0),
         drive.steer.clamp(-1.0, 1.0),
     );
-    let motor = motor();
     let mut total = 0.0;
     for (wheel, velocity, mut force) in &mut wheels {
         // Left wheels (0, 2) slow down to turn left.
         let side = if wheel.0 % 2 == 0 { -steer } else { steer };
-        let command = (throttle + side).clamp(-1.0, 1.0);
-        let spin = (velocity.angular - chassis_velocity.angular).dot(axle) * command.signum();
-        let torque = command * motor.torque(f64::from(spin)) as f32;
+        let spin = (velocity.angular - chassis_velocity.angular).dot(axle);
+        let torque = motor_torque(throttle + side, spin);
         force.torque = axle * torque;
         total += torque;
     }

@@ -4,8 +4,24 @@
 
 use rapier_terramech::{ApplicationMode, Regularization, Terramech, WheelBuilder, WheelHandle};
 use rapier3d::prelude::*;
+use terramech::steady::Actuation;
 
 use crate::world::SoilWorld;
+
+/// The rover's wheel motors: the paper's eq. (19) law with full torque up
+/// to 8 rad/s (2.2 m/s rolling) falling to zero at 12 rad/s (3.4 m/s), so
+/// the rover keeps a rover's pace on any ground.
+pub fn motor() -> Actuation {
+    Actuation::new(250.0, 8.0, 12.0).expect("the motor law is valid")
+}
+
+/// The torque \[N m\] of [`motor`] commanded at `command` in [-1, 1] (its
+/// sign the direction) on a wheel spinning at `spin` \[rad/s\] relative to
+/// the chassis about the axle.
+pub fn motor_torque(command: f32, spin: f32) -> f32 {
+    let command = command.clamp(-1.0, 1.0);
+    command * motor().torque(f64::from(spin * command.signum())) as f32
+}
 
 /// The rover's dimensions and masses (SI). The default carries about the
 /// paper's quarter-vehicle load, 116 kg, on each wheel.
@@ -165,6 +181,20 @@ impl Rover {
             &mut world.physics.impulse_joints,
             soil,
         )
+    }
+
+    /// The [`motor_torque`] of every wheel at `throttle` in [-1, 1], for
+    /// [`Rover::drive`]; zeros once the chassis is gone.
+    pub fn motor_torques(&self, bodies: &RigidBodySet, throttle: f32) -> [f32; 4] {
+        let Some(chassis) = bodies.get(self.chassis) else {
+            return [0.0; 4];
+        };
+        let axle = chassis.position().rotation * Vector::Y;
+        self.wheel_bodies.map(|body| {
+            bodies.get(body).map_or(0.0, |wheel| {
+                motor_torque(throttle, (wheel.angvel() - chassis.angvel()).dot(axle))
+            })
+        })
     }
 
     /// Applies motor torques \[N m\] about each wheel's axle (front-left,
