@@ -25,8 +25,8 @@ const PROGRAM: &str = "rover_bench";
 /// seconds before the columns close up or reach the terrain's end. Every
 /// rover starts on the flat ground inside the rim (`assets/terrain`), whose
 /// 45 degree slopes rise from |y| = 34 m and from x = -74 m: a first column
-/// on the rim sent its rovers down the slope before the timed steps (the
-/// lone rover of `--rovers 1` started in the rim's corner).
+/// on the rim sent its rovers down the slope (the lone rover of
+/// `--rovers 1` started in the rim's corner).
 const LANES: usize = 20;
 const LANE_SPACING: f32 = 3.2;
 const COLUMN_SPACING: f32 = 2.6;
