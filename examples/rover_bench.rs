@@ -46,9 +46,9 @@ enum SteppingArg {
 
 /// Microseconds per 60 Hz step of N rovers like the demo's (chassis on four
 /// wheels driven at full throttle by the demo's motors, firm and loose
-/// Wong-Reece soil on the demo's heightfield), with the soil plugin at its default settings and with
-/// rigid contacts (friction 0.8, Rapier's default integration parameters),
-/// stepped interleaved in one process.
+/// Wong-Reece soil on the demo's heightfield), with the soil plugin at its
+/// default settings and with rigid contacts (friction 0.8, Rapier's default
+/// integration parameters), stepped interleaved in one process.
 ///
 /// Prints CSV to stdout: rovers, steps (timed steps per repeat),
 /// us_per_step_rigid, us_per_step_soil (medians over the repeats), ratio
@@ -186,7 +186,7 @@ impl Fleet {
                 // Lanes alternate between the firm half (y > 0) and the
                 // loose one, outwards from the soils' boundary at y = 0, so
                 // that a lone rover starts on the firm ground as the demo's
-                // does and any fleet has as many rovers on either soil.
+                // does and a fleet splits evenly between the soils.
                 let lane = k % LANES;
                 let side = if lane.is_multiple_of(2) { 1.0 } else { -1.0 };
                 let y = side * (0.5 + (lane / 2) as f32) * LANE_SPACING;
