@@ -271,7 +271,7 @@ fn attach_rover_meshes(
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
     chassis: Query<Entity, Added<RoverChassis>>,
-    wheels: Query<(Entity, &SoilWheel), Added<SoilWheel>>,
+    wheels: Query<Entity, Added<SoilWheel>>,
 ) {
     let spec = RoverSpec::default();
     for entity in &chassis {
@@ -284,9 +284,9 @@ fn attach_rover_meshes(
             })),
         ));
     }
-    for (entity, wheel) in &wheels {
+    for entity in &wheels {
         commands.entity(entity).insert((
-            Mesh3d(meshes.add(Cylinder::new(wheel.radius, wheel.width))),
+            Mesh3d(meshes.add(Cylinder::new(spec.wheel_radius, spec.wheel_width))),
             MeshMaterial3d(materials.add(StandardMaterial {
                 base_color: Color::srgb(0.12, 0.12, 0.14),
                 ..StandardMaterial::default()

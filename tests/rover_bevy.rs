@@ -1,6 +1,13 @@
 //! The rover demo's world, headless: loose sand against firm ground, the
 //! ramp, and turning.
 
+use std::path::Path;
+
+use bevy::asset::io::file::FileAssetReader;
+use bevy::asset::io::{
+    AssetReader, AssetReaderError, AssetSourceBuilder, AssetSourceId, ErasedAssetReader,
+    PathStream, Reader,
+};
 use bevy::prelude::*;
 use rover_demo::*;
 
@@ -150,4 +157,98 @@ fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
             "sinkage {z} m at slip {slip}, {load} N: steady state {steady} m"
         );
     }
+}
+
+/// The file reader, each read a few frames late: the soil assets arrive
+/// as they might on a busy machine.
+struct LateReader(Box<dyn ErasedAssetReader>);
+
+impl LateReader {
+    fn wait() {
+        std::thread::sleep(std::time::Duration::from_millis(150));
+    }
+}
+
+impl AssetReader for LateReader {
+    async fn read<'a>(&'a self, path: &'a Path) -> Result<Box<dyn Reader + 'a>, AssetReaderError> {
+        Self::wait();
+        self.0.read(path).await
+    }
+
+    async fn read_meta<'a>(
+        &'a self,
+        path: &'a Path,
+    ) -> Result<Box<dyn Reader + 'a>, AssetReaderError> {
+        Self::wait();
+        self.0.read_meta(path).await
+    }
+
+    async fn read_directory<'a>(
+        &'a self,
+        path: &'a Path,
+    ) -> Result<Box<PathStream>, AssetReaderError> {
+        self.0.read_directory(path).await
+    }
+
+    async fn is_directory<'a>(&'a self, path: &'a Path) -> Result<bool, AssetReaderError> {
+        self.0.is_directory(path).await
+    }
+}
+
+/// Every body's pose and velocity and every wheel's telemetry, as bits.
+fn world_bits(app: &mut App) -> Vec<u32> {
+    let world = app.world_mut();
+    let mut bits = Vec::new();
+    let mut sets = world.query::<&bevy_rapier3d::plugin::context::RapierRigidBodySet>();
+    for (_, body) in sets.single(world).unwrap().bodies.iter() {
+        let (p, q, v, w) = (
+            body.translation(),
+            body.rotation(),
+            body.linvel(),
+            body.angvel(),
+        );
+        bits.extend(
+            [
+                p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z,
+            ]
+            .map(f32::to_bits),
+        );
+    }
+    let mut wheels = world.query::<(&RoverWheel, &bevy_terramech::SoilWheelTelemetry)>();
+    let mut telemetry: Vec<_> = wheels.iter(world).map(|(w, t)| (w.0, t.0)).collect();
+    telemetry.sort_by_key(|(index, _)| *index);
+    for (_, t) in telemetry {
+        bits.push(t.sinkage.to_bits());
+        bits.extend(t.components.iter().map(|c| c.applied.to_bits()));
+    }
+    bits
+}
+
+/// The same course run twice gives bit-identical bodies and telemetry,
+/// with the soil files read late in one run: the course's clock starts
+/// once the rover is set down on the loaded soils.
+#[test]
+fn the_course_is_bit_identical_when_the_soils_load_late() {
+    let run = |late: bool| {
+        let app = headless_app_with(RoverSetup::default(), heightmap(), DT, |app| {
+            if late {
+                let root = assets_dir().display().to_string();
+                app.register_asset_source(
+                    AssetSourceId::Default,
+                    AssetSourceBuilder::new(move || {
+                        Box::new(LateReader(Box::new(FileAssetReader::new(&root))))
+                    }),
+                );
+            }
+        });
+        let mut app = app.expect("the soils load");
+        *app.world_mut().resource_mut::<Drive>() = FULL;
+        for _ in 0..120 {
+            app.update();
+        }
+        world_bits(&mut app)
+    };
+    let (prompt, late) = (run(false), run(true));
+    assert!(prompt.len() > 100, "{} numbers", prompt.len());
+    assert!(prompt == late, "the late run differs");
 }

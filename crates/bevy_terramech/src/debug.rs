@@ -4,7 +4,7 @@ use bevy::prelude::*;
 
 use rapier_terramech::{ReactionComponent, WheelTelemetry};
 
-use crate::plugin::SoilWheelTelemetry;
+use crate::components::SoilWheelTelemetry;
 
 /// Draws, for every wheel on soil: the contact patch (a circle in the
 /// terrain plane at the contact point), the sinkage (a yellow bar from the

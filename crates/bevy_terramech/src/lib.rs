@@ -61,16 +61,18 @@
 //! Units are SI (m, N, N m, s, rad).
 
 mod asset;
+mod components;
 mod debug;
 mod hooks;
 mod plugin;
+mod systems;
 
 pub use asset::{SoilAsset, SoilAssetLoader};
+pub use components::{ModelKind, SoilCollider, SoilSource, SoilWheel, SoilWheelTelemetry};
 pub use debug::TerramechDebugPlugin;
 pub use hooks::BevyTerramechHooks;
 pub use plugin::{
-    ModelKind, SoilCollider, SoilSource, SoilWheel, SoilWheelTelemetry, TerramechPlugin,
-    TerramechSetup, TerramechSetupError, TerramechState, TerramechSystems,
+    TerramechPlugin, TerramechSetup, TerramechSetupError, TerramechState, TerramechSystems,
 };
 pub use rapier_terramech;
 

@@ -2,7 +2,7 @@
 //! window: a wheel sinks into soil, rests rigidly on a rock that is not
 //! soil, and the user's own hooks still run; the plugin follows
 //! bevy_rapier3d into whichever schedule and timestep mode it steps with,
-//! or stops the app saying what to change.
+//! and stops the app saying what to change when it cannot.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
@@ -45,7 +45,7 @@ fn app() -> App {
         AssetPlugin::default(),
         TransformPlugin,
         RapierPhysicsPlugin::<BevyTerramechHooks<CountingHooks>>::default().in_fixed_schedule(),
-        TerramechPlugin::default(),
+        TerramechPlugin::default().with_user_hooks::<CountingHooks>(),
     ))
     .init_resource::<Calls>()
     .insert_resource(TimestepMode::Fixed {
@@ -297,61 +297,146 @@ fn in_fixed_update_with_a_variable_timestep_the_wheel_carries_its_weight() {
     assert_carries_its_weight(Schedule::FixedUpdate, VARIABLE);
 }
 
-/// The app stops at its first update with exit code 2 and `error`.
-fn assert_stops(
-    schedule: Schedule,
-    mode: TimestepMode,
-    stepping: SteppingStrategy,
-    error: fn(&TerramechSetupError) -> bool,
-) {
-    let (mut app, _) = app_in(schedule, mode, stepping);
-    app.update();
-    assert_eq!(app.should_exit(), Some(AppExit::from_code(2)));
-    let setup = app.world().resource::<TerramechSetup>().0.clone();
-    let e = setup.expect_err("the set-up is refused");
-    assert!(error(&e), "{e}");
-    assert!(e.to_string().starts_with("bevy_terramech: "), "{e}");
+#[test]
+fn in_post_update_with_an_interpolated_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::PostUpdate, INTERPOLATED);
 }
 
 #[test]
-fn an_interpolated_timestep_stops_the_app_saying_what_to_change() {
-    for schedule in [Schedule::PostUpdate, Schedule::FixedUpdate] {
-        assert_stops(
-            schedule,
-            INTERPOLATED,
-            SteppingStrategy::SingleSubstep,
-            |e| {
-                matches!(e, TerramechSetupError::SeveralStepsPerRun(_))
-                    && e.to_string()
-                        .contains("TimestepMode::Fixed { dt, substeps: 1 }")
-            },
-        );
-    }
+fn in_fixed_update_with_an_interpolated_timestep_the_wheel_carries_its_weight() {
+    assert_carries_its_weight(Schedule::FixedUpdate, INTERPOLATED);
 }
 
 #[test]
-fn bevy_rapier_substeps_stop_the_app_saying_what_to_change() {
+fn with_bevy_rapier_substeps_the_wheel_carries_its_weight() {
     let mode = TimestepMode::Fixed {
         dt: DT,
         substeps: 4,
     };
-    assert_stops(
-        Schedule::FixedUpdate,
-        mode,
-        SteppingStrategy::SingleSubstep,
-        |e| matches!(e, TerramechSetupError::SeveralStepsPerRun(_)),
+    assert_carries_its_weight(Schedule::FixedUpdate, mode);
+}
+
+/// The wheel's body in the Rapier world (not its rendered transform):
+/// position and velocities.
+fn wheel_body(app: &mut App, wheel: Entity) -> [f32; 13] {
+    let world = app.world_mut();
+    let handle = world.get::<RapierRigidBodyHandle>(wheel).unwrap().0;
+    let mut sets = world.query::<&bevy_rapier3d::plugin::context::RapierRigidBodySet>();
+    let body = &sets.single(world).unwrap().bodies[handle];
+    let (p, q) = (body.translation(), body.rotation());
+    let (v, w) = (body.linvel(), body.angvel());
+    [
+        p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z,
+    ]
+}
+
+/// The same Rapier steps, however bevy_rapier3d's mode gets there, give
+/// bit-identical bodies: a wheel rolling on for 64 steps of 1/64 s taken as one per update, as
+/// four substeps of a 1/16 s step, by the interpolated mode's clock at
+/// 1/32 s a frame, and as a strategy's 4 split steps of 1/16 s. With
+/// 2^-n steps the step sizes are exact, so any difference is the plugin
+/// taking a different step, or none, where bevy_rapier3d takes one.
+#[test]
+fn every_timestep_mode_takes_the_same_rapier_steps() {
+    let h = 1.0 / 64.0;
+    let run = |mode: TimestepMode, stepping, frame: f32, updates: usize| {
+        let (mut app, wheel) = app_in(Schedule::PostUpdate, mode, stepping);
+        // Rolling at 1 m/s, so that every step moves it.
+        app.world_mut().entity_mut(wheel).insert((
+            Velocity {
+                linear: Vec3::X,
+                angular: Vec3::NEG_Z / R,
+            },
+            Sleeping::disabled(),
+        ));
+        app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f32(
+            frame,
+        )));
+        for _ in 0..updates {
+            app.update();
+        }
+        assert!(app.should_exit().is_none(), "{mode:?}");
+        wheel_body(&mut app, wheel)
+    };
+    let single = SteppingStrategy::SingleSubstep;
+    let one_per_update = run(TimestepMode::Fixed { dt: h, substeps: 1 }, single, h, 64);
+    let substeps = run(
+        TimestepMode::Fixed {
+            dt: 4.0 * h,
+            substeps: 4,
+        },
+        single,
+        4.0 * h,
+        16,
+    );
+    let interpolated = TimestepMode::Interpolated {
+        dt: h,
+        time_scale: 1.0,
+        substeps: 1,
+    };
+    // Bevy's clock does not advance in the first update, where the fixed
+    // modes take their first step and the interpolated one none.
+    let by_clock = run(interpolated, single, 2.0 * h, 33);
+    let split = SteppingStrategy::SplitSteps { steps: 4 };
+    let split_steps = run(
+        TimestepMode::Fixed {
+            dt: 4.0 * h,
+            substeps: 1,
+        },
+        split,
+        4.0 * h,
+        16,
+    );
+    // The wheel rolled on and sank: the runs are not trivially equal.
+    assert!(
+        one_per_update[0] > 0.5 && one_per_update[1] < R,
+        "{one_per_update:?}"
+    );
+    assert_eq!(substeps, one_per_update, "substeps");
+    assert_eq!(by_clock, one_per_update, "interpolated");
+    assert_eq!(split_steps, one_per_update, "split steps");
+}
+
+/// The plugin leaves the app's clocks and bevy_rapier3d's mode as the app
+/// set them, whatever its stepping strategy.
+#[test]
+fn the_apps_clocks_and_timestep_mode_are_left_alone() {
+    let split = SteppingStrategy::SplitSteps { steps: 4 };
+    let (mut app, _) = app_in(Schedule::FixedUpdate, FIXED, split);
+    for _ in 0..10 {
+        app.update();
+    }
+    let world = app.world();
+    assert_eq!(*world.resource::<TimestepMode>(), FIXED);
+    assert_eq!(
+        world.resource::<Time<Fixed>>().timestep(),
+        Duration::from_secs_f64(f64::from(DT))
     );
 }
 
+/// TerramechPlugin not told the user's hooks type finds no step of its
+/// own to take over, and says what to change.
 #[test]
-fn split_steps_outside_the_fixed_schedule_stop_the_app() {
-    let split = SteppingStrategy::SplitSteps { steps: 4 };
-    assert_stops(Schedule::PostUpdate, FIXED, split, |e| {
-        *e == TerramechSetupError::SplitStepsNeedFixedSchedule
-    });
-    assert_stops(Schedule::FixedUpdate, VARIABLE, split, |e| {
-        *e == TerramechSetupError::SplitStepsNeedFixedSchedule
-    });
+fn a_hooks_type_the_plugin_was_not_given_stops_the_app_saying_so() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        RapierPhysicsPlugin::<BevyTerramechHooks<CountingHooks>>::default(),
+        TerramechPlugin::default(),
+    ))
+    .init_resource::<Calls>();
+    app.update();
+    assert_eq!(app.should_exit(), Some(AppExit::from_code(2)));
+    let e = app
+        .world()
+        .resource::<TerramechSetup>()
+        .0
+        .clone()
+        .unwrap_err();
+    assert!(matches!(e, TerramechSetupError::StepNotFound(_)), "{e}");
+    assert!(e.to_string().contains("with_user_hooks"), "{e}");
 }
 
 #[test]

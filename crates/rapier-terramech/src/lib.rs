@@ -75,7 +75,7 @@ pub use settings::{
     TerramechSettings,
 };
 pub use soil::SoilSet;
-pub use step::Terramech;
+pub use step::{SplitStep, Terramech};
 pub use telemetry::{ComponentTelemetry, ReactionComponent, WheelTelemetry};
 pub use terramech;
 

@@ -161,6 +161,12 @@ impl WheelBuilder {
         })
     }
 
+    /// The wheel's radius \[m\], in (0, 100]: to override the collider's.
+    pub fn radius(mut self, radius: f32) -> Self {
+        self.radius = radius;
+        self
+    }
+
     /// The wheel's width \[m\], in (0, 100]: for a ball collider, which
     /// has none, or to override the collider's.
     pub fn width(mut self, width: f32) -> Self {

@@ -247,8 +247,9 @@ pub fn spawn_rover(
                     ColliderMassProperties::Mass(spec.wheel_mass),
                     Friction::coefficient(0.8),
                     Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
-                    // Forward (+x) is axle x up, so the axle is -z.
-                    SoilWheel::new(spec.wheel_radius, spec.wheel_width)
+                    // Its size is the collider's; forward (+x) is axle x
+                    // up, so the axle is -z, against the cylinder's axis.
+                    SoilWheel::from_collider()
                         .with_axle(Vec3::NEG_Z)
                         .with_mode(setup.mode)
                         .with_regularization(Regularization::ALL),
@@ -384,15 +385,12 @@ pub fn soils_ready(state: &TerramechState) -> bool {
 }
 
 /// The physics set-up every rover app uses: bevy_rapier3d in `FixedUpdate`
-/// at `dt` with one Rapier step per run, the soil plugin, the drive and
-/// the metrics.
+/// at `dt` (each step split in four by the soil plugin's default
+/// stepping), the soil plugin, the drive and the metrics.
 pub fn add_rover_physics(app: &mut App, dt: f32) {
     app.add_plugins((
         RapierPhysicsPlugin::<bevy_terramech::BevyTerramechHooks>::default().in_fixed_schedule(),
-        bevy_terramech::TerramechPlugin::with_stepping(
-            rapier_terramech::SteppingStrategy::SplitSteps { steps: 4 },
-        )
-        .expect("4 split steps are valid"),
+        bevy_terramech::TerramechPlugin::default(),
     ))
     .insert_resource(TimestepMode::Fixed { dt, substeps: 1 })
     .insert_resource(Time::<Fixed>::from_seconds(f64::from(dt)))
@@ -428,7 +426,19 @@ fn spawn_headless_world(
 /// loaded and the rover has been set down on them (see [`PendingRover`]);
 /// None when the assets never load.
 pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<App> {
+    headless_app_with(setup, heightmap, dt, |_| {})
+}
+
+/// [`headless_app`], with `before_plugins` run on the empty app first (to
+/// register an asset source of its own, for example).
+pub fn headless_app_with(
+    setup: RoverSetup,
+    heightmap: Heightmap,
+    dt: f32,
+    before_plugins: impl FnOnce(&mut App),
+) -> Option<App> {
     let mut app = App::new();
+    before_plugins(&mut app);
     app.add_plugins((MinimalPlugins, asset_plugin(), TransformPlugin))
         .insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
             std::time::Duration::from_secs_f32(dt),

@@ -159,31 +159,22 @@ impl Terramech {
         hooks: &dyn PhysicsHooks,
         events: &dyn EventHandler,
     ) {
-        let stepping = self.settings.stepping;
-        let params = stepping.rapier_parameters(integration_parameters);
         let mut timings = StepTimings::default();
-        for split in 0..stepping.steps_per_call() {
+        for split in self.split_steps(integration_parameters) {
             let start = Instant::now();
-            // Explicit wheels evaluate once per call, at the caller's dt.
-            let explicit = if split == 0 {
-                Explicit::Evaluate
-            } else {
-                Explicit::Hold
-            };
-            self.pre_step_with(
-                &params,
+            self.pre_split_step(
+                &split,
                 gravity,
                 bodies,
                 colliders,
                 narrow_phase,
                 impulse_joints,
-                explicit,
             );
             let pre_step_end = Instant::now();
             let wrapped = TerramechHooks::new(&self.soils, &self.wheels, hooks);
             pipeline.step(
                 gravity,
-                &params,
+                &split.params,
                 islands,
                 broad_phase,
                 narrow_phase,
@@ -196,7 +187,7 @@ impl Terramech {
                 events,
             );
             let rapier_end = Instant::now();
-            self.post_step(&params, bodies, impulse_joints);
+            self.post_step(&split.params, bodies, impulse_joints);
             timings.pre_step += pre_step_end - start;
             timings.rapier += rapier_end - pre_step_end;
             timings.post_step += rapier_end.elapsed();
@@ -213,11 +204,9 @@ impl Terramech {
     /// neither splits the step nor changes `params`, so the settings'
     /// [`SteppingStrategy`](crate::SteppingStrategy) does not apply here
     /// ([`Terramech::step`] and [`Terramech::step_world`] are the paths
-    /// that follow it). To give the manual path the strategy's solver
-    /// settings, step Rapier with
-    /// [`SteppingStrategy::rapier_parameters`](crate::SteppingStrategy::rapier_parameters)
-    /// of your parameters, at dt / `steps_per_call()`, `steps_per_call()`
-    /// times, with a pre-step and a post-step around each.
+    /// that follow it). An engine that calls Rapier's pipeline itself
+    /// follows the strategy with [`Terramech::split_steps`] and
+    /// [`Terramech::pre_split_step`], as the Bevy plugin does.
     pub fn pre_step(
         &mut self,
         params: &IntegrationParameters,
@@ -227,28 +216,57 @@ impl Terramech {
         narrow_phase: &NarrowPhase,
         impulse_joints: &mut ImpulseJointSet,
     ) {
-        self.pre_step_with(
-            params,
+        let split = SplitStep {
+            params: *params,
+            explicit: Explicit::Evaluate,
+        };
+        self.pre_split_step(
+            &split,
             gravity,
             bodies,
             colliders,
             narrow_phase,
             impulse_joints,
-            Explicit::Evaluate,
         );
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn pre_step_with(
-        &mut self,
+    /// The Rapier steps that make up one step of the caller's `params` under
+    /// the settings' [`SteppingStrategy`](crate::SteppingStrategy), in
+    /// order: take each with [`Terramech::pre_split_step`] before it, Rapier's
+    /// pipeline at its [`SplitStep::params`], and [`Terramech::post_step`]
+    /// after it.
+    pub fn split_steps(
+        &self,
         params: &IntegrationParameters,
+    ) -> impl Iterator<Item = SplitStep> + use<> {
+        let stepping = self.settings.stepping;
+        let params = stepping.rapier_parameters(params);
+        (0..stepping.steps_per_call()).map(move |split| SplitStep {
+            params,
+            // Explicit wheels evaluate once per caller's step, at its dt.
+            explicit: if split == 0 {
+                Explicit::Evaluate
+            } else {
+                Explicit::Hold
+            },
+        })
+    }
+
+    /// Before the Rapier step `split` of [`Terramech::split_steps`], under
+    /// `gravity` \[m/s^2\] (the world's, as passed to Rapier): runs the stages
+    /// for every awake wheel and writes the rows (implicit) or the forces
+    /// (explicit, evaluated in a caller's step's first split and held in the
+    /// others).
+    pub fn pre_split_step(
+        &mut self,
+        split: &SplitStep,
         gravity: Vector,
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
         narrow_phase: &NarrowPhase,
         impulse_joints: &mut ImpulseJointSet,
-        explicit: Explicit,
     ) {
+        let (params, explicit) = (&split.params, split.explicit);
         self.saved.clear();
         // A step of no time (a Bevy app's first frame) moves nothing, and
         // the rows' impulses would divide by zero.
@@ -324,6 +342,16 @@ impl Terramech {
             }
         }
     }
+}
+
+/// One Rapier step of a caller's step under the stepping strategy, from
+/// [`Terramech::split_steps`].
+#[derive(Debug, Clone, Copy)]
+pub struct SplitStep {
+    /// The Rapier step's parameters: the caller's, with the strategy's dt
+    /// and solver iterations.
+    pub params: IntegrationParameters,
+    explicit: Explicit,
 }
 
 /// What an explicit wheel does in a pre-step.
