@@ -8,6 +8,7 @@ use bevy::asset::io::{
     AssetReader, AssetReaderError, AssetSourceBuilder, AssetSourceId, ErasedAssetReader,
     PathStream, Reader,
 };
+use bevy::ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleLabel};
 use bevy::prelude::*;
 use rover_demo::*;
 
@@ -251,4 +252,35 @@ fn the_course_is_bit_identical_when_the_soils_load_late() {
     let (prompt, late) = (run(false), run(true));
     assert!(prompt.len() > 100, "{} numbers", prompt.len());
     assert!(prompt == late, "the late run differs");
+}
+
+/// No two systems of the rover app that touch the same data run in an
+/// order left to the multi-threaded executor, whose choice can change with
+/// the machine's load: the schedules build with ambiguities as errors.
+#[test]
+fn the_rover_apps_schedules_have_no_ambiguous_systems() {
+    let schedules = [
+        First.intern(),
+        PreUpdate.intern(),
+        Update.intern(),
+        PostUpdate.intern(),
+        Last.intern(),
+        FixedFirst.intern(),
+        FixedPreUpdate.intern(),
+        FixedUpdate.intern(),
+        FixedPostUpdate.intern(),
+        FixedLast.intern(),
+    ];
+    let app = headless_app_with(RoverSetup::default(), heightmap(), DT, |app| {
+        for label in schedules {
+            app.edit_schedule(label, |schedule| {
+                schedule.set_build_settings(ScheduleBuildSettings {
+                    ambiguity_detection: LogLevel::Error,
+                    ..ScheduleBuildSettings::default()
+                });
+            });
+        }
+    });
+    let mut app = app.expect("the soils load");
+    app.update();
 }

@@ -236,7 +236,8 @@ where
         (
             (
                 systems::refuse_several_contexts,
-                (systems::register_soils, systems::register_wheels).run_if(setup_ok),
+                systems::register_soils.run_if(setup_ok),
+                systems::register_wheels.run_if(setup_ok),
             )
                 .chain()
                 .in_set(TerramechSystems::Register),

@@ -424,7 +424,7 @@ fn spawn_headless_world(
 /// A windowless app (MinimalPlugins, a manual `dt` time step) with the
 /// terrain and the rover of `setup`, stepped until the soil assets have
 /// loaded and the rover has been set down on them (see [`PendingRover`]);
-/// None when the assets never load.
+/// None when an asset fails to load or none has loaded within a minute.
 pub fn headless_app(setup: RoverSetup, heightmap: Heightmap, dt: f32) -> Option<App> {
     headless_app_with(setup, heightmap, dt, |_| {})
 }
@@ -447,13 +447,35 @@ pub fn headless_app_with(
         .insert_resource(Terrain(heightmap))
         .add_systems(Startup, spawn_headless_world);
     add_rover_physics(&mut app, dt);
-    for _ in 0..1200 {
+    // Loading runs on other threads, as fast as the machine allows: wait
+    // for it however many frames it takes (the world has no dynamic body
+    // yet, so waiting frames change nothing), up to a minute.
+    let started = std::time::Instant::now();
+    while started.elapsed() < std::time::Duration::from_secs(60) {
         app.update();
         let world = app.world_mut();
         if world.query::<&RoverChassis>().iter(world).next().is_some() {
             *world.resource_mut::<Metrics>() = Metrics::default();
             return Some(app);
         }
+        if soil_load_failed(world) {
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
     }
     None
+}
+
+/// Whether a soil collider's asset failed to load.
+fn soil_load_failed(world: &mut World) -> bool {
+    let server = world.resource::<AssetServer>().clone();
+    world
+        .query::<&SoilCollider>()
+        .iter(world)
+        .any(|soil| match &soil.source {
+            bevy_terramech::SoilSource::Asset(handle) => server
+                .get_load_state(handle.id())
+                .is_some_and(|state| state.is_failed()),
+            bevy_terramech::SoilSource::Value(_) => false,
+        })
 }
