@@ -595,3 +595,43 @@ fn soil_colliders_from_a_preset_and_a_model_register_that_model() {
     assert_eq!(model(sand), Model::from(Preset::LeteSand));
     assert_eq!(model(table), cone);
 }
+
+/// The telemetry is a report: a user who clears it before every step, or
+/// fills it with nonsense, changes nothing the bodies do.
+#[test]
+fn editing_the_telemetry_changes_nothing_physical() {
+    fn scribble(mut telemetry: Query<&mut SoilWheelTelemetry>, mut k: Local<u32>) {
+        *k += 1;
+        for mut t in &mut telemetry {
+            t.0 = Default::default();
+            if *k % 2 == 0 {
+                t.0.in_contact = true;
+                t.0.sinkage = 1.0;
+                for c in &mut t.0.components {
+                    c.applied = 1e6;
+                    c.at_bound = true;
+                }
+            }
+        }
+    }
+    let run = |edit: bool| {
+        let (mut app, wheel) = app_in(Schedule::FixedUpdate, FIXED, SteppingStrategy::default());
+        app.world_mut().entity_mut(wheel).insert((
+            Velocity {
+                linear: Vec3::X,
+                angular: Vec3::NEG_Z / R,
+            },
+            Sleeping::disabled(),
+        ));
+        if edit {
+            app.add_systems(FixedUpdate, scribble.before(PhysicsSet::SyncBackend));
+        }
+        for _ in 0..120 {
+            app.update();
+        }
+        wheel_body(&mut app, wheel)
+    };
+    let (kept, edited) = (run(false), run(true));
+    assert!(kept[1] < R, "the wheel sank: {kept:?}");
+    assert_eq!(kept, edited);
+}

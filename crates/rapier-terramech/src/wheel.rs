@@ -6,7 +6,7 @@ use foldhash::fast::FixedState;
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
-use crate::step::{ExplicitPush, Row, WheelJoints, YieldMemory};
+use crate::step::{ExplicitPush, Row, StepMemory, WheelJoints};
 use crate::telemetry::WheelTelemetry;
 
 /// How the soil's reaction is applied to a wheel.
@@ -230,7 +230,7 @@ impl WheelBuilder {
             telemetry: WheelTelemetry::default(),
             joints: None,
             rows: [Row::default(); 5],
-            yield_memory: YieldMemory::default(),
+            memory: StepMemory::default(),
             explicit: None,
         })
     }
@@ -250,8 +250,8 @@ pub struct Wheel {
     pub(crate) joints: Option<WheelJoints>,
     /// The rows of the last pre-step, indexed by `ReactionComponent`.
     pub(crate) rows: [Row; 5],
-    /// What the soil under it yielded to, for the next pre-step.
-    pub(crate) yield_memory: YieldMemory,
+    /// What its stages carry to the next step.
+    pub(crate) memory: StepMemory,
     /// An explicit wheel's forces since the start of the last call of
     /// `Terramech::step`.
     pub(crate) explicit: Option<ExplicitPush>,

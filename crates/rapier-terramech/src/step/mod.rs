@@ -11,6 +11,10 @@
 //!    the offsets and explicit forces);
 //! 6. [`report`]: the telemetry, completed after the step with what the
 //!    solver applied.
+//!
+//! What a wheel carries from one step to the next is its own
+//! `StepMemory`, which only the stages write: the telemetry is a report,
+//! never read back.
 
 mod evaluate;
 mod forces;
@@ -25,7 +29,8 @@ use web_time::Instant;
 use rapier3d::prelude::*;
 
 pub(crate) use joints::WheelJoints;
-pub(crate) use rows::{Row, YieldMemory};
+pub(crate) use rows::Row;
+use rows::YieldMemory;
 
 use crate::TerramechError;
 use crate::hooks::TerramechHooks;
@@ -329,19 +334,40 @@ impl Terramech {
             return;
         };
         for wheel in self.wheels.iter_mut() {
-            if !wheel.telemetry.in_contact {
+            if !wheel.memory.in_contact {
                 continue;
             }
             match (wheel.mode, wheel.joints) {
                 (ApplicationMode::Implicit, Some(joints)) => {
                     let along_axes =
                         joints::applied(joints, &wheel.rows, impulse_joints, substep_dt);
-                    report::record_applied(&mut wheel.telemetry, along_axes);
+                    let k = ReactionComponent::Normal as usize;
+                    let normal = joints::LAYOUT[k].sign * along_axes[k];
+                    wheel.memory.normal = normal;
+                    wheel.memory.normal_at_bound =
+                        normal > 0.0 && wheel.rows[k].at_bound(along_axes[k]);
+                    report::record_applied(&mut wheel.telemetry, &wheel.rows, along_axes);
                 }
                 _ => report::record_explicit(&mut wheel.telemetry),
             }
         }
     }
+}
+
+/// What a wheel's stages carry to its next step. Only the stages write it;
+/// the telemetry reports the step and is never read back.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct StepMemory {
+    /// Whether the wheel touched soil in its last pre-step.
+    pub in_contact: bool,
+    /// The normal force the soil applied \[N\].
+    pub normal: f32,
+    /// Whether that force sat at its row's bound.
+    pub normal_at_bound: bool,
+    /// The sinkage at the step's start \[m\].
+    pub sinkage: f32,
+    /// What the soil under the wheel has yielded to.
+    pub yield_memory: YieldMemory,
 }
 
 /// One Rapier step of a caller's step under the stepping strategy, from
@@ -390,22 +416,28 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         anchor,
         saved,
     } = world;
-    // The step before, read before the telemetry is rebuilt: the normal
-    // rows' bounds follow what carried the wheel and how fast it sank.
-    let normal = wheel.telemetry.component(ReactionComponent::Normal);
+    // The normal rows' bounds follow what carried the wheel and how fast
+    // it sank in the step before.
+    let memory = wheel.memory;
     let previous = rows::PreviousStep {
-        normal: normal.applied,
-        normal_at_bound: normal.at_bound && normal.applied > 0.0,
-        sinkage: wheel.telemetry.sinkage,
+        normal: memory.normal,
+        normal_at_bound: memory.normal_at_bound,
+        sinkage: memory.sinkage,
         dt: context.dt,
         gravity: context.gravity,
-        memory: wheel.yield_memory,
+        memory: memory.yield_memory,
+    };
+    // Out of contact, the soil keeps what it yielded to.
+    let lost = StepMemory {
+        yield_memory: memory.yield_memory,
+        ..StepMemory::default()
     };
     wheel.explicit = None;
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
     let found = contact.and_then(|c| Some((c, state::read(&c, bodies)?)));
     let Some((contact, kinematics)) = found else {
         joints::disable(wheel, impulse_joints);
+        wheel.memory = lost;
         wheel.telemetry = WheelTelemetry::default();
         return;
     };
@@ -427,6 +459,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     };
     let Some(evaluation) = evaluate::evaluate(&inputs) else {
         joints::disable(wheel, impulse_joints);
+        wheel.memory = lost;
         wheel.telemetry = WheelTelemetry {
             clamped: true,
             ..WheelTelemetry::default()
@@ -442,9 +475,16 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         context.substep_dt,
         &previous,
     );
-    wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
+    wheel.memory = StepMemory {
+        in_contact: true,
+        // What the explicit form applies; an implicit wheel's is read from
+        // its joints after the step.
+        normal: evaluation.soil.desired.normal.max(0.0) as f32,
+        normal_at_bound: false,
+        sinkage: contact.frame.sinkage,
+        yield_memory: rows.memory,
+    };
     wheel.rows = rows.rows;
-    wheel.yield_memory = rows.memory;
     let pair = ForcePair {
         wheel_body: contact.body,
         terrain_body,
@@ -466,6 +506,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
             }
         }
     }
+    wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
 }
 
 /// The explicit form's forces: normal and compaction at the centre with the
@@ -506,4 +547,66 @@ fn push_at(
         centre_offset: contact.centre_ws - origin,
         rim_offset: contact.frame.point_ws - origin,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::WheelBuilder;
+    use terramech::{Model, Preset};
+
+    /// The telemetry is a report: overwritten before every step, with
+    /// zeros or with nonsense, it changes nothing the bodies do.
+    #[test]
+    fn editing_the_telemetry_changes_nothing_physical() {
+        let run = |edit: bool| {
+            let mut world = PhysicsWorld::default();
+            let (_, ground) = world.insert(
+                RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5, 0.0)),
+                ColliderBuilder::cuboid(50.0, 0.5, 50.0),
+            );
+            let (body, collider) = world.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(0.0, 0.3, 0.0))
+                    .linvel(Vector::X)
+                    .angvel(-Vector::Z / 0.3)
+                    .additional_mass(40.0)
+                    .can_sleep(false),
+                ColliderBuilder::ball(0.3).density(0.0),
+            );
+            let mut plugin = Terramech::new();
+            plugin.soils.insert(ground, Model::from(Preset::LeteSand));
+            let wheel = WheelBuilder::new(collider, 0.3, 0.2)
+                .axle(Vector::Z)
+                .build()
+                .unwrap();
+            let wheel = plugin
+                .wheels
+                .insert(wheel, &mut world.colliders, &mut world.bodies);
+            for k in 0..60 {
+                if edit {
+                    let t = &mut plugin.wheels.get_mut(wheel).unwrap().telemetry;
+                    *t = WheelTelemetry::default();
+                    if k % 2 == 0 {
+                        t.in_contact = true;
+                        t.sinkage = 1.0;
+                        for c in &mut t.components {
+                            c.applied = 1e6;
+                            c.at_bound = true;
+                        }
+                    }
+                }
+                plugin.step_world(&mut world, &(), &());
+            }
+            let b = &world.bodies[body];
+            let (p, v, w) = (b.translation(), b.linvel(), b.angvel());
+            [p.x, p.y, v.x, v.y, w.z]
+        };
+        let (kept, edited) = (run(false), run(true));
+        assert!(
+            kept[0] > 0.5 && kept[1] < 0.3,
+            "it rolled and sank: {kept:?}"
+        );
+        assert_eq!(kept, edited);
+    }
 }

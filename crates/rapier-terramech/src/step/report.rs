@@ -4,13 +4,8 @@
 use super::evaluate::Evaluation;
 use super::joints::LAYOUT;
 use super::query::WheelContact;
-use super::rows::Rows;
+use super::rows::{Row, Rows};
 use crate::telemetry::{ComponentTelemetry, WheelTelemetry};
-
-/// An applied value within this fraction of a bound's magnitude (and at
-/// least this many newtons) sits at the bound: the solver's few iterations
-/// leave a residual of that order.
-const AT_BOUND_TOLERANCE: f32 = 1e-3;
 
 /// The telemetry of a wheel whose rows were just built; applied values
 /// follow after the step.
@@ -55,12 +50,15 @@ pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -
     }
 }
 
-/// Records the forces the rows applied, each along its joint axis.
-pub(crate) fn record_applied(telemetry: &mut WheelTelemetry, along_axes: [f32; 5]) {
-    for ((c, slot), force) in telemetry.components.iter_mut().zip(&LAYOUT).zip(along_axes) {
-        c.applied = slot.sign * force;
-        let tol = AT_BOUND_TOLERANCE * c.upper.abs().max(c.lower.abs()).max(AT_BOUND_TOLERANCE);
-        c.at_bound = (c.applied - c.upper).abs() <= tol || (c.applied - c.lower).abs() <= tol;
+/// Records the forces `rows` applied, each along its joint axis.
+pub(crate) fn record_applied(
+    telemetry: &mut WheelTelemetry,
+    rows: &[Row; 5],
+    along_axes: [f32; 5],
+) {
+    for (k, c) in telemetry.components.iter_mut().enumerate() {
+        c.applied = LAYOUT[k].sign * along_axes[k];
+        c.at_bound = rows[k].at_bound(along_axes[k]);
     }
 }
 
@@ -83,7 +81,8 @@ mod tests {
         for c in &mut t.components {
             (c.lower, c.upper) = (-10.0, 10.0);
         }
-        record_applied(&mut t, [5.0, 5.0, 5.0, 5.0, 10.0]);
+        let rows = [Row::hard_symmetric(10.0); 5];
+        record_applied(&mut t, &rows, [5.0, 5.0, 5.0, 5.0, 10.0]);
         let applied = |c: ReactionComponent| t.component(c).applied;
         assert_eq!(applied(ReactionComponent::Normal), 5.0);
         assert_eq!(applied(ReactionComponent::Traction), 5.0);

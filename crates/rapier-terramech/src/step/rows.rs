@@ -51,7 +51,24 @@ pub(crate) struct Row {
     pub target: f32,
 }
 
+/// A force within this fraction of a bound's magnitude (and at least this
+/// many newtons) sits at the bound: the solver's few iterations leave a
+/// residual of that order.
+const AT_BOUND_TOLERANCE: f32 = 1e-3;
+
 impl Row {
+    /// Whether `force` (along the row's axis, as the solver applied it)
+    /// sits at one of the row's bounds.
+    pub fn at_bound(&self, force: f32) -> bool {
+        let tol = AT_BOUND_TOLERANCE
+            * self
+                .upper
+                .abs()
+                .max(self.lower.abs())
+                .max(AT_BOUND_TOLERANCE);
+        (force - self.upper).abs() <= tol || (force - self.lower).abs() <= tol
+    }
+
     /// A hard row bounded by +-|bound| (the paper's non-regularized row).
     pub fn hard_symmetric(bound: f32) -> Self {
         Self {
