@@ -604,7 +604,7 @@ fn editing_the_telemetry_changes_nothing_physical() {
         *k += 1;
         for mut t in &mut telemetry {
             t.0 = Default::default();
-            if *k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 t.0.in_contact = true;
                 t.0.sinkage = 1.0;
                 for c in &mut t.0.components {

@@ -27,6 +27,7 @@
 #[cfg(feature = "calibrate")]
 pub mod calibration;
 pub mod cone_index;
+pub mod contact;
 pub mod error;
 #[cfg(feature = "serde")]
 pub mod file;
@@ -43,6 +44,7 @@ pub mod wheel;
 pub mod wong_reece;
 
 pub use cone_index::{CONE_INDEX_LATERAL_SHEAR_K, ConeIndexResult, Decomposition};
+pub use contact::{Bearing, ContactAnswer, ContactState, ElasticBearing, PlasticBearing};
 pub use error::{Domain, ParamError};
 pub use reaction::GroundReaction;
 pub use slip::Slip;

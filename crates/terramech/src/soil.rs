@@ -417,6 +417,18 @@ impl WongReeceSoil {
         self.damping_r
     }
 
+    /// The bearing's tangent stiffness dF_n/dz \[N/m\] of `wheel` at
+    /// `sinkage` \[m\] and `slip`, by a central difference over 10^-4 r
+    /// either side (held to [0, r]): small against any sinkage the model
+    /// resolves, large against the rounding of F_n.
+    pub fn bearing_stiffness(&self, wheel: &Wheel, sinkage: f64, slip: f64) -> f64 {
+        let radius = wheel.radius();
+        let step = 1e-4 * radius;
+        let (above, below) = ((sinkage + step).min(radius), (sinkage - step).max(0.0));
+        let fz = |z: f64| self.resultants(wheel, z, slip).fz();
+        (fz(above) - fz(below)) / (above - below)
+    }
+
     /// The rate resistance that damps [`REFERENCE_WHEEL`] critically on this
     /// soil: R = 2 sqrt(m k) / (b l), with k = dF_n/dz at the wheel's static
     /// sinkage and l = r (sin theta_f - sin theta_r) the length of its
@@ -444,11 +456,8 @@ impl WongReeceSoil {
         } else {
             radius
         };
-        let step = 1e-4 * radius;
-        let (above, below) = ((z + step).min(radius), (z - step).max(0.0));
-        let stiffness = ((fz(above) - fz(below)) / (above - below)).max(0.0);
-        let angles = self.contact_angles(&wheel, z, 0.0);
-        let length = radius * (angles.theta_f.sin() - angles.theta_r.sin());
+        let stiffness = self.bearing_stiffness(&wheel, z, 0.0).max(0.0);
+        let length = self.contact_angles(&wheel, z, 0.0).patch_length(radius);
         let damping_r = 2.0 * (mass * stiffness).sqrt() / (width * length);
         if damping_r.is_finite() {
             damping_r.min(MODULUS_MAX)

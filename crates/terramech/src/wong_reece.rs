@@ -37,6 +37,14 @@ pub struct ContactAngles {
     pub theta_r: f64,
 }
 
+impl ContactAngles {
+    /// The patch's length along the heading, r (sin theta_f - sin theta_r)
+    /// \[m\], for a wheel of `radius` \[m\].
+    pub fn patch_length(&self, radius: f64) -> f64 {
+        radius * (self.theta_f.sin() - self.theta_r.sin())
+    }
+}
+
 /// The resultants of eqs. (3)-(5), split by the stress they come from.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WongReeceResultants {

@@ -1,19 +1,12 @@
-//! Stage 3, the model evaluation: slip, the model's reaction at the wheel's
-//! sinkage, slip and slip angle, and what the rows need from the soil (its
-//! normal law and lateral capacity).
+//! Stage 3, the model evaluation: the wheel's slip and side slip from its
+//! velocities, and the soil's contact law
+//! ([`terramech::contact`](terramech::contact)) at its sinkage, checked
+//! for what f32 rows can carry.
 
-use terramech::{
-    ConeIndexSoil, Decomposition, GroundReaction, Model, SideSlip, Slip, WongReeceSoil,
-};
+use terramech::{ContactAnswer, ContactState, Model, SideSlip, Slip};
 
-use super::rows::{Bearing, Plastic, Row};
 use super::state::Kinematics;
 use crate::wheel::{ApplicationMode, Regularization};
-
-/// The relative half-width of the central difference that gives an
-/// explicit wheel's tangent stiffness dF_n/dz: small against any sinkage
-/// the model resolves, large against f64 rounding of F_n.
-const STIFFNESS_STEP: f64 = 1e-4;
 
 /// What one wheel needs from the model this step.
 #[derive(Debug, Clone, Copy)]
@@ -43,31 +36,8 @@ pub(crate) struct Evaluation {
     pub slip_angle: f32,
     /// Whether the sinkage passed the axle.
     pub clamped: bool,
-    /// What the soil's model gives at that slip and sinkage.
-    pub soil: SoilAnswer,
-}
-
-/// The part of an [`Evaluation`] that depends on the soil's model.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct SoilAnswer {
-    /// The reaction at the wheel's slip, mirrored into its direction.
-    pub desired: GroundReaction,
-    /// The reaction at full slip in the wheel's direction (bounds of the
-    /// regularized rows); `desired` when no row is regularized.
-    pub full_slip: GroundReaction,
-    /// The soil's normal law at the wheel's sinkage.
-    pub bearing: Bearing,
-    /// The lateral force at the wheel's slip angle \[N\], along
-    /// normal x heading.
-    pub lateral: f64,
-    /// The largest lateral force the patch can take \[N\], that of a wheel
-    /// sliding sideways: the bound of a regularized lateral row and what a
-    /// wheel at rest holds.
-    pub lateral_capacity: f64,
-    /// The mobility number Bn (cone-index soils).
-    pub mobility_number: Option<f32>,
-    /// dF_n/dz \[N/m\], for an explicit wheel's vertical damping.
-    pub tangent_stiffness: f64,
+    /// What the soil's contact law gives at that slip and sinkage.
+    pub soil: ContactAnswer,
 }
 
 /// Evaluates the model for `inputs`; None when a value the rows use would
@@ -90,12 +60,24 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
             / f64::from(k.u_forward.abs().max(inputs.slip_speed_floor)),
         gravity: f64::from(inputs.gravity),
     };
-    let soil = match inputs.model {
-        Model::WongReece(soil) => wong_reece(soil, inputs, slip, side),
-        Model::ConeIndex(soil, decomposition) => {
-            cone_index(soil, *decomposition, inputs, slip, side)
-        }
+    let regularization = inputs.regularization;
+    let state = ContactState {
+        sinkage: f64::from(inputs.sinkage),
+        slip,
+        side,
+        normal_speed: f64::from(k.u_normal),
+        step: f64::from(inputs.substep_dt),
+        // Full slip bounds the regularized longitudinal rows and nothing
+        // else.
+        full_slip: regularization.traction
+            || regularization.compaction
+            || regularization.residual_torque,
+        tangent_stiffness: matches!(
+            inputs.mode,
+            ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
+        ),
     };
+    let soil = inputs.model.contact(inputs.geometry, &state);
     let values = [
         soil.desired.normal,
         soil.desired.traction,
@@ -122,127 +104,9 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
         })
 }
 
-/// Full-slip values bound the regularized longitudinal rows and nothing
-/// else.
-fn needs_full_slip(regularization: Regularization) -> bool {
-    regularization.traction || regularization.compaction || regularization.residual_torque
-}
-
-/// The slip ratio of full slip on the side of zero `slip` is on: +1 for a
-/// driven wheel, -1 for a braked one, whichever way it travels (the
-/// reaction is mirrored into the direction of travel afterwards).
-fn full_slip_ratio(slip: Slip) -> f64 {
-    if slip.ratio < 0.0 { -1.0 } else { 1.0 }
-}
-
-fn wong_reece(soil: &WongReeceSoil, inputs: &Inputs<'_>, slip: Slip, side: SideSlip) -> SoilAnswer {
-    let geometry = inputs.geometry;
-    let r = geometry.radius();
-    let sinkage = f64::from(inputs.sinkage);
-    // f32 lanes: the rows are f32, and the integrals then cost about half.
-    let resultants = soil.resultants_with_side_slip_f32(geometry, sinkage, slip.ratio, side);
-    let desired = resultants.equivalent(r).mirrored(slip.direction);
-    let full_slip = if needs_full_slip(inputs.regularization) {
-        let straight = SideSlip {
-            tan_angle: 0.0,
-            ..side
-        };
-        soil.resultants_with_side_slip_f32(geometry, sinkage, full_slip_ratio(slip), straight)
-            .equivalent(r)
-            .mirrored(slip.direction)
-    } else {
-        desired
-    };
-    let normal = desired.normal.max(0.0);
-    let damped = matches!(
-        inputs.mode,
-        ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
-    );
-    let tangent_stiffness = if damped {
-        let above = (sinkage + STIFFNESS_STEP * r).min(r);
-        let below = (sinkage - STIFFNESS_STEP * r).max(0.0);
-        let normal = |z| soil.reaction(geometry, z, slip.ratio).normal;
-        (normal(above) - normal(below)) / (above - below)
-    } else {
-        0.0
-    };
-    let angles = resultants.angles;
-    let params = soil.params();
-    // F_n grows as z^(n + 1/2) at shallow sinkage and more slowly deeper
-    // down.
-    let exponent = params.n + 0.5;
-    let stiffness = if sinkage > 0.0 {
-        (exponent + 0.5) * normal / sinkage
-    } else {
-        0.0
-    };
-    let patch_length = r * (angles.theta_f.sin() - angles.theta_r.sin());
-    SoilAnswer {
-        desired,
-        full_slip,
-        bearing: Bearing::Plastic(Plastic {
-            force: normal,
-            stiffness,
-            exponent,
-            rate_damping: soil.damping_r() * geometry.width() * patch_length,
-            relaxation_length: r * angles.theta_f.sin(),
-        }),
-        lateral: resultants.fy(),
-        lateral_capacity: resultants.lateral_capacity(),
-        mobility_number: None,
-        tangent_stiffness,
-    }
-}
-
-fn cone_index(
-    soil: &ConeIndexSoil,
-    decomposition: Decomposition,
-    inputs: &Inputs<'_>,
-    slip: Slip,
-    side: SideSlip,
-) -> SoilAnswer {
-    let geometry = inputs.geometry;
-    let r = geometry.radius();
-    let sinkage = f64::from(inputs.sinkage);
-    let u_normal = f64::from(inputs.kinematics.u_normal);
-    let p = soil.params();
-    let (k_z, d_z) = (p.stiffness_kz, p.damping_dz);
-    // Implicit spring-damper: F = k_z z^(k+1) - d_z u_n with
-    // z^(k+1) = z^k - h u_n is the regularized row
-    // F = -D (u_n - u_R), D = k_z h + d_z, u_R = k_z z^k / D.
-    let h = f64::from(inputs.substep_dt);
-    let d = k_z * h + d_z;
-    let upper = k_z * (sinkage + r) + d_z * u_normal.abs();
-    let load = (k_z * sinkage - d_z * u_normal).max(0.0);
-    let evaluate = |i: f64| {
-        soil.evaluate(geometry, load, i)
-            .reaction(decomposition, r, load)
-            .mirrored(slip.direction)
-    };
-    let desired = evaluate(slip.ratio);
-    let full_slip = evaluate(full_slip_ratio(slip));
-    let bn = soil.mobility_number(geometry, load);
-    let lateral_capacity = soil.lateral_capacity(geometry, load);
-    SoilAnswer {
-        desired,
-        full_slip,
-        bearing: Bearing::Elastic(Row {
-            lower: 0.0,
-            upper: upper as f32,
-            damping: d as f32,
-            target: (k_z * sinkage / d) as f32,
-        }),
-        lateral: lateral_capacity
-            * ConeIndexSoil::lateral_shear_fraction(geometry, sinkage, slip.ratio, side),
-        lateral_capacity,
-        mobility_number: bn.is_finite().then_some(bn as f32),
-        tangent_stiffness: k_z,
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use terramech::{CONE_INDEX_LATERAL_SHEAR_K, Preset, Wheel};
+    use terramech::{Preset, Wheel};
 
     use super::*;
     use crate::step::state::Kinematics;
@@ -273,54 +137,6 @@ mod tests {
             mass: 20.0,
             ..Kinematics::default()
         }
-    }
-
-    #[test]
-    fn both_cone_index_decompositions_have_one_lateral_capacity() {
-        let soil = Preset::Table1.soil().cone_index.unwrap();
-        let wheel = Wheel::paper();
-        let k = rolling(1.0, 1.2, 0.1);
-        let answer = |d| {
-            let model = Model::ConeIndex(soil, d);
-            evaluate(&inputs(&model, &wheel, k)).unwrap().soil
-        };
-        let (force, torque) = (
-            answer(Decomposition::ForceEquivalent),
-            answer(Decomposition::TorqueEquivalent),
-        );
-        assert_eq!(force.lateral_capacity, torque.lateral_capacity);
-        assert_eq!(force.lateral, torque.lateral);
-        // The gross thrust at full slip, Q / r at i = 1 (Brixius' eq. 8).
-        let load = soil.params().stiffness_kz * f64::from(0.02f32);
-        let bn = soil.mobility_number(&wheel, load);
-        let thrust = load * (0.88 * (1.0 - (-0.1 * bn).exp()) * (1.0 - (-7.5f64).exp()) + 0.04);
-        assert!((force.lateral_capacity - thrust).abs() < 1e-9 * thrust);
-    }
-
-    #[test]
-    fn the_cone_index_lateral_force_averages_the_shear_over_the_arc() {
-        let soil = Preset::Table1.soil().cone_index.unwrap();
-        let model = Model::ConeIndex(soil, Decomposition::ForceEquivalent);
-        let wheel = Wheel::paper();
-        // Slip 0.2 (rim 1.25 m/s, centre 1 m/s), sideways at 0.1 m/s.
-        let e = evaluate(&inputs(&model, &wheel, rolling(1.0, 1.25, 0.1))).unwrap();
-        // j grows linearly from 0 to arc (1 - i) tan(beta) over the arc;
-        // the mean of 1 - exp(-j / K) by the midpoint rule.
-        let arc = 0.2794 * wheel.entry_angle(0.02);
-        let j_max = arc * 0.8 * 0.1;
-        let n = 100_000;
-        let mean: f64 = (0..n)
-            .map(|m| {
-                1.0 - (-(m as f64 + 0.5) / n as f64 * j_max / CONE_INDEX_LATERAL_SHEAR_K).exp()
-            })
-            .sum::<f64>()
-            / n as f64;
-        let want = -e.soil.lateral_capacity * mean;
-        assert!(
-            (e.soil.lateral - want).abs() < 1e-6 * want.abs(),
-            "{} vs {want}",
-            e.soil.lateral
-        );
     }
 
     /// Full slip is i = +1 for a wheel driven in reverse, as forwards: the

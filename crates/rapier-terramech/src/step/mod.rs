@@ -583,11 +583,11 @@ mod tests {
             let wheel = plugin
                 .wheels
                 .insert(wheel, &mut world.colliders, &mut world.bodies);
-            for k in 0..60 {
+            for k in 0..60u32 {
                 if edit {
                     let t = &mut plugin.wheels.get_mut(wheel).unwrap().telemetry;
                     *t = WheelTelemetry::default();
-                    if k % 2 == 0 {
+                    if k.is_multiple_of(2) {
                         t.in_contact = true;
                         t.sinkage = 1.0;
                         for c in &mut t.components {

@@ -44,7 +44,7 @@ pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -
         contact_point_ws: frame.point_ws,
         normal_ws: frame.normal_ws,
         forward_ws: frame.forward_ws,
-        mobility_number: e.soil.mobility_number,
+        mobility_number: e.soil.mobility_number.map(|bn| bn as f32),
         clamped: e.clamped,
         components,
     }

@@ -3,6 +3,8 @@
 //! from the evaluation and the wheel's kinematics alone, so that this stage
 //! is tested with plain numbers.
 
+use terramech::{Bearing, PlasticBearing};
+
 use super::evaluate::Evaluation;
 use super::joints::LAYOUT;
 use super::state::Kinematics;
@@ -134,49 +136,6 @@ pub(crate) struct Rows {
     pub memory: YieldMemory,
 }
 
-/// The soil's normal law at the wheel's sinkage, for the normal row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Bearing {
-    /// A spring-damper soil (the cone-index model's k_z and d_z): its row
-    /// as the spring gives it; the wheel rises where the spring pushes.
-    Elastic(Row),
-    /// A plastic soil (Wong-Reece).
-    Plastic(Plastic),
-}
-
-impl Bearing {
-    /// The sum of the law's magnitudes: finite in f32 exactly when every
-    /// value the normal row is built from is.
-    pub fn magnitude(&self) -> f64 {
-        match self {
-            Bearing::Elastic(row) => f64::from(row.upper.abs() + row.damping + row.target.abs()),
-            Bearing::Plastic(p) => {
-                p.force.abs() + p.stiffness.abs() + p.rate_damping.abs() + p.relaxation_length
-            }
-        }
-    }
-}
-
-/// A plastic soil's normal law: it holds a wheel at rest with up to F_n
-/// and yields under more, with the rate resistance on top while it yields;
-/// a rolling wheel's front arc meets soil it has not yet compacted, so a
-/// rolling wheel deeper than the sinkage that carries its load rises.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Plastic {
-    /// F_n at the wheel's sinkage and slip \[N\].
-    pub force: f64,
-    /// An upper estimate of dF_n/dz \[N/m\].
-    pub stiffness: f64,
-    /// The exponent of F_n's growth with sinkage at shallow sinkage, n +
-    /// 1/2 (pressure as z^n over an arc whose length grows as sqrt z).
-    pub exponent: f64,
-    /// The rate resistance R b l \[N s/m\] of the patch.
-    pub rate_damping: f64,
-    /// The distance \[m\] over which a rolling wheel leaves its rut for
-    /// fresh soil: the front arc's length along the heading.
-    pub relaxation_length: f64,
-}
-
 /// What the wheel did in the step before (zeros off the soil), and the
 /// world's gravity.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -270,7 +229,12 @@ pub(crate) fn rows(
 ) -> Rows {
     let yield_sinkage = previous.yield_sinkage(e.sinkage, &e.soil.bearing);
     let bearing = match e.soil.bearing {
-        Bearing::Elastic(row) => row,
+        Bearing::Elastic(e) => Row {
+            lower: 0.0,
+            upper: e.upper as f32,
+            damping: e.damping as f32,
+            target: e.rest_speed as f32,
+        },
         Bearing::Plastic(plastic) => {
             plastic_row(&plastic, e.sinkage, yield_sinkage, k, substep_dt, previous)
         }
@@ -365,7 +329,7 @@ pub(crate) fn rows(
 /// At a steady sinkage the force is F_n whatever D is, so the steady state
 /// is the model's, with no memory of how the wheel got there.
 fn plastic_row(
-    p: &Plastic,
+    p: &PlasticBearing,
     sinkage: f32,
     yield_sinkage: f32,
     k: &Kinematics,
@@ -485,7 +449,7 @@ mod tests {
     use terramech::{GroundReaction, Slip};
 
     use super::*;
-    use crate::step::evaluate::SoilAnswer;
+    use terramech::{ContactAnswer, ElasticBearing};
 
     fn evaluation(normal: f64) -> Evaluation {
         Evaluation {
@@ -496,7 +460,7 @@ mod tests {
             },
             slip_angle: 0.0,
             clamped: false,
-            soil: SoilAnswer {
+            soil: ContactAnswer {
                 desired: GroundReaction {
                     normal,
                     traction: 300.0,
@@ -520,8 +484,8 @@ mod tests {
 
     /// A plastic soil bearing `force` at 5 cm: k = 2 F / z, c = 400 N s/m,
     /// l = 0.1 m.
-    fn plastic_at(force: f64) -> Plastic {
-        Plastic {
+    fn plastic_at(force: f64) -> PlasticBearing {
+        PlasticBearing {
             force,
             exponent: 1.0,
             stiffness: 2.0 * force / 0.05,
@@ -808,11 +772,10 @@ mod tests {
     #[test]
     fn a_spring_normal_row_shifts_its_target_by_the_offset() {
         let mut e = evaluation(500.0);
-        e.soil.bearing = Bearing::Elastic(Row {
-            lower: 0.0,
+        e.soil.bearing = Bearing::Elastic(ElasticBearing {
             upper: 1000.0,
             damping: 50.0,
-            target: 0.2,
+            rest_speed: 0.2,
         });
         let r = run(&e, &at(0.0, 0.0), ApplicationMode::Implicit, 0.004);
         // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.
