@@ -1,6 +1,7 @@
 //! What the telemetry reports as applied is what moved the bodies: a
 //! braked wheel's spin changes by the torques the telemetry lists (the
-//! user's brake and the soil's rows), whatever row carried them.
+//! user's brake and the soil's rows), whatever row carried them, and an
+//! explicit wheel's momentum by the forces it lists.
 
 use rapier_terramech::{ReactionComponent, SteppingStrategy};
 use terramech::Wheel;
@@ -54,4 +55,54 @@ fn a_braked_wheels_spin_changes_by_the_torques_the_telemetry_reports() {
         residual.abs() * DT > 0.02 * expected.abs(),
         "T_rr {residual} N m"
     );
+}
+
+/// An explicit wheel's forces are applied as the telemetry reports them:
+/// over one step, m dv and I d(omega) equal dt times the reported normal,
+/// traction, compaction and residual torque, with gravity and the motor.
+#[test]
+fn an_explicit_wheels_momentum_changes_by_the_forces_the_telemetry_reports() {
+    use rapier_terramech::ApplicationMode;
+    use testbed::rig::{G, MASS};
+    const DT: f32 = 1.0 / 60.0;
+    let z0 = wong_reece()
+        .sinkage_for_load(&Wheel::paper(), LOAD, 0.2)
+        .unwrap() as f32;
+    let explicit = ApplicationMode::Explicit { damping_ratio: 0.0 };
+    let mut rig = Rig::new(wong_reece(), |w| w.mode(explicit), DT, RADIUS - z0)
+        .strategy(SteppingStrategy::SingleSubstep);
+    let (v, drive) = (1.0, 150.0);
+    rig.set_velocity(v, v / (1.0 - 0.2) / RADIUS);
+    rig.torque = drive;
+    let (vx, vz, omega) = (rig.vx(), rig.vz(), rig.omega());
+    let centre = rig.world.physics.bodies[rig.body].translation();
+    rig.step();
+    let t = rig.telemetry();
+    assert!(t.in_contact && t.slip > 0.1, "{t:?}");
+    let applied = |c: ReactionComponent| t.component(c).applied;
+    let (normal, traction) = (
+        applied(ReactionComponent::Normal),
+        applied(ReactionComponent::Traction),
+    );
+    let compaction = applied(ReactionComponent::Compaction);
+    let residual = applied(ReactionComponent::ResidualTorque);
+    let close = |got: f32, want: f32, what: &str| {
+        assert!(
+            (got - want).abs() < 0.01 * want.abs(),
+            "{what}: {got} from the bodies, {want} from the telemetry"
+        );
+    };
+    close(MASS * (rig.vz() - vz), DT * (normal - MASS * G), "m dv_z");
+    close(
+        MASS * (rig.vx() - vx),
+        DT * (traction - compaction),
+        "m dv_x",
+    );
+    // Traction and lateral act at the contact point, the rest at the
+    // centre.
+    let lever = t.contact_point_ws - centre;
+    let lateral_ws = t.normal_ws.cross(t.forward_ws);
+    let rim_force = t.forward_ws * traction + lateral_ws * applied(ReactionComponent::Lateral);
+    let torque = drive + lever.cross(rim_force).dot(lateral_ws) - residual;
+    close(INERTIA * (rig.omega() - omega), DT * torque, "I d(omega)");
 }

@@ -6,7 +6,7 @@ use foldhash::fast::FixedState;
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
-use crate::step::{ExplicitPush, Row, StepMemory, WheelJoints};
+use crate::step::{ExplicitWheel, Row, StepMemory, WheelJoints};
 use crate::telemetry::WheelTelemetry;
 
 /// How the soil's reaction is applied to a wheel.
@@ -254,7 +254,7 @@ pub struct Wheel {
     pub(crate) memory: StepMemory,
     /// An explicit wheel's forces since the start of the last call of
     /// `Terramech::step`.
-    pub(crate) explicit: Option<ExplicitPush>,
+    pub(crate) explicit: Option<ExplicitWheel>,
 }
 
 impl Wheel {

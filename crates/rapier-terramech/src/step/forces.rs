@@ -1,5 +1,5 @@
-//! Forces the plugin adds to bodies (the rows' offsets, the explicit form),
-//! and the user forces it saves first and restores after the step.
+//! Forces the plugin adds to bodies (the rows' offsets), and the user
+//! forces it saves first and restores after the step.
 
 use rapier3d::prelude::*;
 
@@ -66,43 +66,5 @@ pub(crate) fn restore(saved: &mut Vec<SavedForces>, bodies: &mut RigidBodySet) {
             body.reset_torques(false);
             body.add_torque(saved.torque, false);
         }
-    }
-}
-
-/// Loads on a wheel in world space: an implicit wheel's row offsets, or an
-/// explicit wheel's forces, kept so that every Rapier step a call of
-/// `Terramech::step` makes applies the forces evaluated at its start
-/// (eq. 11 at the caller's dt, whatever the stepping strategy).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ExplicitPush {
-    pub pair: ForcePair,
-    /// Normal and compaction, at the centre, and the residual torque.
-    pub centre_force: Vector,
-    pub torque: Vector,
-    /// Traction and lateral, at the contact point.
-    pub rim_force: Vector,
-    /// The centre and the contact point relative to the wheel body's
-    /// position \[m\], so that later steps push at the same points of the
-    /// wheel.
-    pub centre_offset: Vector,
-    pub rim_offset: Vector,
-}
-
-impl ExplicitPush {
-    /// Adds the forces to the bodies (see [`apply`]).
-    pub fn apply(&self, saved: &mut Vec<SavedForces>, bodies: &mut RigidBodySet) {
-        let Some(origin) = bodies.get(self.pair.wheel_body).map(|b| b.translation()) else {
-            return;
-        };
-        let (centre, rim) = (origin + self.centre_offset, origin + self.rim_offset);
-        apply(
-            saved,
-            bodies,
-            self.pair,
-            self.centre_force,
-            centre,
-            self.torque,
-        );
-        apply(saved, bodies, self.pair, self.rim_force, rim, Vector::ZERO);
     }
 }

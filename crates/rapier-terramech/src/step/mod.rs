@@ -17,6 +17,7 @@
 //! never read back.
 
 mod evaluate;
+mod explicit;
 mod forces;
 mod joints;
 mod query;
@@ -38,7 +39,7 @@ use crate::settings::{StepTimings, TerramechSettings};
 use crate::soil::SoilSet;
 use crate::telemetry::{ReactionComponent, WheelTelemetry};
 use crate::wheel::{ApplicationMode, Wheel, WheelSet};
-pub(crate) use forces::ExplicitPush;
+pub(crate) use explicit::ExplicitWheel;
 use forces::{ForcePair, SavedForces};
 
 /// The plugin: soils, wheels and the per-step work.
@@ -302,11 +303,11 @@ impl Terramech {
                 .and_then(|h| bodies.get(h))
                 .is_some_and(|b| b.is_sleeping());
             let held = match (explicit, wheel.mode, &wheel.explicit) {
-                (Explicit::Hold, ApplicationMode::Explicit { .. }, Some(push)) => Some(*push),
+                (Explicit::Hold, ApplicationMode::Explicit { .. }, Some(held)) => Some(*held),
                 _ => None,
             };
-            if let Some(push) = held {
-                push.apply(saved, bodies);
+            if let Some(held) = held {
+                held.apply(saved, bodies);
             } else if !sleeping {
                 let world = WheelWorld {
                     bodies: &mut *bodies,
@@ -348,7 +349,10 @@ impl Terramech {
                         normal > 0.0 && wheel.rows[k].at_bound(along_axes[k]);
                     report::record_applied(&mut wheel.telemetry, &wheel.rows, along_axes);
                 }
-                _ => report::record_explicit(&mut wheel.telemetry),
+                _ => {
+                    let forces = wheel.explicit.map(|e| e.forces).unwrap_or_default();
+                    report::record_explicit(&mut wheel.telemetry, &forces);
+                }
             }
         }
     }
@@ -469,7 +473,6 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     let rows = rows::rows(
         &evaluation,
         &kinematics,
-        wheel.mode,
         wheel.regularization,
         settings,
         context.substep_dt,
@@ -494,59 +497,26 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
             let joints = joints::ensure(wheel, contact.body, terrain_body, impulse_joints);
             joints::write(&contact, &rows.rows, joints, bodies, impulse_joints);
             let (centre_force, torque, rim_force) = joints::offsets(&contact, &rows.rows);
-            if let Some(push) = push_at(&contact, pair, bodies, centre_force, torque, rim_force) {
-                push.apply(saved, bodies);
-            }
+            forces::apply(saved, bodies, pair, centre_force, contact.centre_ws, torque);
+            let rim = contact.frame.point_ws;
+            forces::apply(saved, bodies, pair, rim_force, rim, Vector::ZERO);
         }
-        ApplicationMode::Explicit { .. } => {
+        ApplicationMode::Explicit { damping_ratio } => {
             joints::disable(wheel, impulse_joints);
-            wheel.explicit = explicit_push(&contact, &rows.explicit, pair, bodies);
-            if let Some(push) = &wheel.explicit {
-                push.apply(saved, bodies);
+            let forces = explicit::ExplicitForces::new(
+                &evaluation,
+                &kinematics,
+                damping_ratio,
+                settings.slip_speed_floor,
+            );
+            wheel.memory.normal = forces.normal;
+            wheel.explicit = ExplicitWheel::new(&contact, forces, pair, bodies);
+            if let Some(explicit) = &wheel.explicit {
+                explicit.apply(saved, bodies);
             }
         }
     }
     wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
-}
-
-/// The explicit form's forces: normal and compaction at the centre with the
-/// residual torque, traction and lateral at the contact point.
-fn explicit_push(
-    contact: &query::WheelContact,
-    e: &rows::ExplicitForces,
-    pair: ForcePair,
-    bodies: &RigidBodySet,
-) -> Option<ExplicitPush> {
-    let c = &contact.frame;
-    push_at(
-        contact,
-        pair,
-        bodies,
-        c.normal_ws * e.normal - c.forward_ws * e.compaction,
-        -state::spin_axis_ws(contact) * e.residual_torque,
-        c.forward_ws * e.traction + c.lateral_ws * e.lateral,
-    )
-}
-
-/// Loads on the wheel of `contact`: `centre_force` at its centre with
-/// `torque`, `rim_force` at its contact point.
-fn push_at(
-    contact: &query::WheelContact,
-    pair: ForcePair,
-    bodies: &RigidBodySet,
-    centre_force: Vector,
-    torque: Vector,
-    rim_force: Vector,
-) -> Option<ExplicitPush> {
-    let origin = bodies.get(pair.wheel_body)?.translation();
-    Some(ExplicitPush {
-        pair,
-        centre_force,
-        torque,
-        rim_force,
-        centre_offset: contact.centre_ws - origin,
-        rim_offset: contact.frame.point_ws - origin,
-    })
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! bounds before the step and the applied values after it.
 
 use super::evaluate::Evaluation;
+use super::explicit::ExplicitForces;
 use super::joints::LAYOUT;
 use super::query::WheelContact;
 use super::rows::{Row, Rows};
@@ -62,10 +63,10 @@ pub(crate) fn record_applied(
     }
 }
 
-/// Records an explicit wheel's forces: what it applied is what it desired.
-pub(crate) fn record_explicit(telemetry: &mut WheelTelemetry) {
-    for c in &mut telemetry.components {
-        c.applied = c.desired;
+/// Records the forces an explicit wheel applied.
+pub(crate) fn record_explicit(telemetry: &mut WheelTelemetry, forces: &ExplicitForces) {
+    for (c, applied) in telemetry.components.iter_mut().zip(forces.components()) {
+        c.applied = applied;
         c.at_bound = false;
     }
 }

@@ -10,7 +10,7 @@ use super::joints::LAYOUT;
 use super::state::Kinematics;
 use crate::settings::TerramechSettings;
 use crate::telemetry::ReactionComponent;
-use crate::wheel::{ApplicationMode, Regularization};
+use crate::wheel::Regularization;
 
 /// How much the normal rows' bound may exceed the normal force the solver
 /// applied in the step before. A bound far above the force a step uses
@@ -113,23 +113,11 @@ impl Row {
     }
 }
 
-/// The forces of the explicit form, in the telemetry's sign convention.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(crate) struct ExplicitForces {
-    pub normal: f32,
-    pub traction: f32,
-    pub compaction: f32,
-    pub residual_torque: f32,
-    pub lateral: f32,
-}
-
 /// Stage 4's result.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Rows {
     /// Indexed by [`ReactionComponent`], each along its joint axis.
     pub rows: [Row; 5],
-    /// The explicit forces (zero for an implicit wheel).
-    pub explicit: ExplicitForces,
     /// The lateral force the shear law gives \[N\], along normal x heading.
     pub lateral_desired: f32,
     /// What the soil has yielded to, for the next step.
@@ -221,7 +209,6 @@ impl PreviousStep {
 pub(crate) fn rows(
     e: &Evaluation,
     k: &Kinematics,
-    mode: ApplicationMode,
     reg: Regularization,
     settings: &TerramechSettings,
     substep_dt: f32,
@@ -287,15 +274,8 @@ pub(crate) fn rows(
         )
     };
     rows[ReactionComponent::Lateral as usize] = lateral_row(e, k, reg.lateral, settings);
-    let explicit = match mode {
-        ApplicationMode::Explicit { damping_ratio } => {
-            explicit_forces(e, k, damping_ratio, settings.slip_speed_floor)
-        }
-        ApplicationMode::Implicit => ExplicitForces::default(),
-    };
     Rows {
         rows,
-        explicit,
         lateral_desired: e.soil.lateral as f32,
         memory,
     }
@@ -422,36 +402,14 @@ fn lateral_row(e: &Evaluation, k: &Kinematics, regularized: bool, s: &TerramechS
     }
 }
 
-fn explicit_forces(
-    e: &Evaluation,
-    k: &Kinematics,
-    damping_ratio: f32,
-    slip_speed_floor: f32,
-) -> ExplicitForces {
-    let damping = f64::from(damping_ratio) * e.soil.tangent_stiffness.max(0.0);
-    let floor = f64::from(slip_speed_floor);
-    let d = &e.soil.desired;
-    ExplicitForces {
-        normal: (d.normal - damping * f64::from(k.u_normal)).max(0.0) as f32,
-        traction: d.traction as f32,
-        compaction: d.compaction as f32,
-        residual_torque: d.residual_torque as f32,
-        // The model's force at the slip angle, faded in over the slip speed
-        // floor of sideways rim speed so that a wheel at rest is not
-        // pushed.
-        lateral: (e.soil.lateral.abs() * -(f64::from(k.u_rim_lateral) / floor).clamp(-1.0, 1.0))
-            as f32,
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use terramech::{GroundReaction, Slip};
 
     use super::*;
     use terramech::{ContactAnswer, ElasticBearing};
 
-    fn evaluation(normal: f64) -> Evaluation {
+    pub(crate) fn evaluation(normal: f64) -> Evaluation {
         Evaluation {
             sinkage: 0.05,
             slip: Slip {
@@ -507,11 +465,10 @@ mod tests {
         },
     };
 
-    fn run(e: &Evaluation, k: &Kinematics, mode: ApplicationMode, substep_dt: f32) -> Rows {
+    fn run(e: &Evaluation, k: &Kinematics, substep_dt: f32) -> Rows {
         rows(
             e,
             k,
-            mode,
             Regularization::default(),
             &TerramechSettings::default(),
             substep_dt,
@@ -524,7 +481,6 @@ mod tests {
         rows(
             &evaluation(500.0),
             k,
-            ApplicationMode::Implicit,
             reg,
             &TerramechSettings::default(),
             0.004,
@@ -532,7 +488,7 @@ mod tests {
         )
     }
 
-    fn at(u_forward: f32, rim_speed: f32) -> Kinematics {
+    pub(crate) fn at(u_forward: f32, rim_speed: f32) -> Kinematics {
         Kinematics {
             u_forward,
             u_traction: u_forward - rim_speed,
@@ -557,10 +513,10 @@ mod tests {
         let mut k = at(0.0, 0.0);
         k.u_normal = -1.0;
         let dt = 0.01;
-        let soft = run(&evaluation(500.0), &k, ApplicationMode::Implicit, dt);
+        let soft = run(&evaluation(500.0), &k, dt);
         // Soft: F_n plus (c + k h) s, c = 400 N s/m, k h = 2e4 * 0.01, s = 0.1 m/s.
         assert!((soft.rows[0].upper - 560.0).abs() < 1e-3);
-        let rigid = run(&evaluation(1e7), &k, ApplicationMode::Implicit, dt);
+        let rigid = run(&evaluation(1e7), &k, dt);
         // Twice the 500 N of the step before, plus what holds the 20 kg
         // wheel and stops its approach at 1 m/s within 10 ms.
         let cap = 2.0 * 500.0 + 20.0 * (PREVIOUS.gravity + 1.0 / dt);
@@ -573,7 +529,7 @@ mod tests {
     fn a_plastic_soil_holds_a_wheel_at_rest_and_resists_its_sinking() {
         let e = evaluation(500.0);
         let h = 0.004;
-        let r = run(&e, &at(0.0, 0.0), ApplicationMode::Implicit, h);
+        let r = run(&e, &at(0.0, 0.0), h);
         // Hard (no rise), up to F_n plus (c + k h) s: c = 400 N s/m,
         // k h = 2e4 * 0.004, s = 1 mm in 10 ms.
         let upper = 500.0 + (400.0 + 2.0e4 * 0.004) * 0.1;
@@ -601,8 +557,14 @@ mod tests {
                 ..PREVIOUS
             };
             let settings = TerramechSettings::default();
-            let (mode, reg) = (ApplicationMode::Implicit, Regularization::default());
-            rows(&e, &at(0.0, 0.0), mode, reg, &settings, h, &previous)
+            rows(
+                &e,
+                &at(0.0, 0.0),
+                Regularization::default(),
+                &settings,
+                h,
+                &previous,
+            )
         };
         let rise = |r: &Rows| r.rows[0].target * YIELD_CORRECTION_SUBSTEPS * h;
         // 400 N is under the 490 N it bears: it did not yield, and the
@@ -641,7 +603,7 @@ mod tests {
     fn a_rolling_wheel_climbs_towards_the_sinkage_that_carries_its_load() {
         let e = evaluation(500.0);
         let (h, v) = (0.004f32, 2.0f32);
-        let r = run(&e, &at(v, v), ApplicationMode::Implicit, h);
+        let r = run(&e, &at(v, v), h);
         let bearing = r.rows[0];
         // F(u) = F_n - D u with D = k l / v + k h, through the offset:
         // offset + motor = offset - D (u - t).
@@ -717,15 +679,7 @@ mod tests {
         let mut k = at(2.0, 1.5);
         k.spin = 1.5 / 0.3;
         for reg in [Regularization::NONE, Regularization::ALL] {
-            let r = rows(
-                &e,
-                &k,
-                ApplicationMode::Implicit,
-                reg,
-                &TerramechSettings::default(),
-                0.004,
-                &PREVIOUS,
-            );
+            let r = rows(&e, &k, reg, &TerramechSettings::default(), 0.004, &PREVIOUS);
             let torque = r.rows[ReactionComponent::ResidualTorque as usize];
             assert_eq!(torque, Row::fixed(-4.0), "{reg:?}");
             // The traction opposes the contact point's forward slip, as its
@@ -744,32 +698,6 @@ mod tests {
     }
 
     #[test]
-    fn explicit_forces_damp_the_normal_and_oppose_sideways_rim_speed() {
-        let mut k = at(1.0, 1.0);
-        k.u_normal = -0.1;
-        k.u_lateral = 0.1;
-        k.u_rim_lateral = 0.5;
-        let r = run(
-            &evaluation(500.0),
-            &k,
-            ApplicationMode::Explicit { damping_ratio: 0.1 },
-            0.004,
-        );
-        // F = F_n - eta k v_n = 500 + 0.1 * 2e5 * 0.1.
-        assert!(
-            (r.explicit.normal - 2500.0).abs() < 1e-2,
-            "{:?}",
-            r.explicit
-        );
-        assert_eq!(r.explicit.traction, 300.0);
-        // Sliding sideways faster than the slip speed floor: the model's
-        // force, against the sliding.
-        assert_eq!(r.explicit.lateral, -250.0, "{:?}", r.explicit);
-        let implicit = implicit(&k, Regularization::default());
-        assert_eq!(implicit.explicit, ExplicitForces::default());
-    }
-
-    #[test]
     fn a_spring_normal_row_shifts_its_target_by_the_offset() {
         let mut e = evaluation(500.0);
         e.soil.bearing = Bearing::Elastic(ElasticBearing {
@@ -777,7 +705,7 @@ mod tests {
             damping: 50.0,
             rest_speed: 0.2,
         });
-        let r = run(&e, &at(0.0, 0.0), ApplicationMode::Implicit, 0.004);
+        let r = run(&e, &at(0.0, 0.0), 0.004);
         // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.
         let normal = r.rows[0];
         assert!((normal.target - (0.2 - 500.0 / 50.0)).abs() < 1e-5);
