@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 
 use foldhash::fast::FixedState;
+use rapier3d::data::{Arena, Index};
 use rapier3d::prelude::*;
 
 use crate::TerramechError;
@@ -304,24 +305,15 @@ impl Wheel {
     }
 }
 
-/// The handle of a wheel in a [`WheelSet`].
+/// The handle of a wheel in a [`WheelSet`], an index into Rapier's
+/// generational arena as its body and collider handles are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct WheelHandle {
-    index: u32,
-    generation: u32,
-}
-
-#[derive(Debug, Clone, Default)]
-struct Slot {
-    generation: u32,
-    wheel: Option<Wheel>,
-}
+pub struct WheelHandle(pub Index);
 
 /// The set of wheels.
 #[derive(Debug, Clone, Default)]
 pub struct WheelSet {
-    slots: Vec<Slot>,
-    free: Vec<u32>,
+    wheels: Arena<Wheel>,
     by_collider: HashMap<ColliderHandle, WheelHandle, FixedState>,
 }
 
@@ -356,26 +348,7 @@ impl WheelSet {
             self.take(old);
         }
         let collider = wheel.collider;
-        let handle = match self.free.pop() {
-            Some(index) => {
-                let slot = &mut self.slots[index as usize];
-                slot.wheel = Some(wheel);
-                WheelHandle {
-                    index,
-                    generation: slot.generation,
-                }
-            }
-            None => {
-                self.slots.push(Slot {
-                    generation: 0,
-                    wheel: Some(wheel),
-                });
-                WheelHandle {
-                    index: (self.slots.len() - 1) as u32,
-                    generation: 0,
-                }
-            }
-        };
+        let handle = WheelHandle(self.wheels.insert(wheel));
         self.by_collider.insert(collider, handle);
         handle
     }
@@ -396,30 +369,19 @@ impl WheelSet {
     }
 
     fn take(&mut self, handle: WheelHandle) -> Option<Wheel> {
-        let slot = self.slots.get_mut(handle.index as usize)?;
-        if slot.generation != handle.generation {
-            return None;
-        }
-        let wheel = slot.wheel.take()?;
-        slot.generation = slot.generation.wrapping_add(1);
-        self.free.push(handle.index);
+        let wheel = self.wheels.remove(handle.0)?;
         self.by_collider.remove(&wheel.collider);
         Some(wheel)
     }
 
     /// The wheel of `handle`.
     pub fn get(&self, handle: WheelHandle) -> Option<&Wheel> {
-        let slot = self.slots.get(handle.index as usize)?;
-        (slot.generation == handle.generation).then_some(slot.wheel.as_ref()?)
+        self.wheels.get(handle.0)
     }
 
     /// The wheel of `handle`, mutably.
     pub fn get_mut(&mut self, handle: WheelHandle) -> Option<&mut Wheel> {
-        let slot = self.slots.get_mut(handle.index as usize)?;
-        if slot.generation != handle.generation {
-            return None;
-        }
-        slot.wheel.as_mut()
+        self.wheels.get_mut(handle.0)
     }
 
     /// The wheel registered for `collider`.
@@ -434,27 +396,21 @@ impl WheelSet {
 
     /// Every wheel with its handle.
     pub fn iter(&self) -> impl Iterator<Item = (WheelHandle, &Wheel)> {
-        self.slots.iter().enumerate().filter_map(|(i, s)| {
-            let handle = WheelHandle {
-                index: i as u32,
-                generation: s.generation,
-            };
-            s.wheel.as_ref().map(|w| (handle, w))
-        })
+        self.wheels.iter().map(|(i, w)| (WheelHandle(i), w))
     }
 
     pub(crate) fn iter_mut(&mut self) -> impl Iterator<Item = &mut Wheel> {
-        self.slots.iter_mut().filter_map(|s| s.wheel.as_mut())
+        self.wheels.iter_mut().map(|(_, w)| w)
     }
 
     /// Number of wheels.
     pub fn len(&self) -> usize {
-        self.by_collider.len()
+        self.wheels.len()
     }
 
     /// Whether the set is empty.
     pub fn is_empty(&self) -> bool {
-        self.by_collider.is_empty()
+        self.wheels.is_empty()
     }
 }
 
