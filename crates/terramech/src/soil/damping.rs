@@ -7,7 +7,8 @@ use crate::wheel::Wheel;
 
 /// The wheel the default rate resistance is set for: r = 0.35 m,
 /// b = 0.25 m, carrying 320 kg under 9.81 m/s^2 (a quarter of a 1280 kg
-/// car). Only the default of [`WongReeceParams::damping_r`] uses it.
+/// car). Only the default of
+/// [`WongReeceParams::damping_r`](super::WongReeceParams::damping_r) uses it.
 pub const REFERENCE_WHEEL: ReferenceWheel = ReferenceWheel {
     radius: 0.35,
     width: 0.25,
