@@ -2,14 +2,15 @@
 //! `bevy_rapier3d` apps.
 //!
 //! Add [`TerramechPlugin`] next to `RapierPhysicsPlugin::<BevyTerramechHooks>`
-//! (or `BevyTerramechHooks<YourHooks>` to keep your own hooks), then mark
+//! (or `BevyTerramechHooks<YourHooks>` with
+//! [`TerramechPlugin::with_user_hooks`] to keep your own hooks), then mark
 //! colliders with [`SoilCollider`] and wheel colliders with [`SoilWheel`].
-//! The plugin's systems run around bevy_rapier3d's step in whichever
-//! schedule it steps in; a `TimestepMode` that steps Rapier several times
-//! per run stops the app at startup with a [`TerramechSetupError`]. Each
-//! wheel gets a [`SoilWheelTelemetry`] after every step.
-//! [`TerramechDebugPlugin`] draws contact patches, sinkage and force arrows
-//! with gizmos.
+//! The plugin takes bevy_rapier3d's step over in whichever schedule it
+//! steps in, for every `TimestepMode`, with its stages around each Rapier
+//! step; a set-up it cannot serve stops the app at startup with a
+//! [`TerramechSetupError`]. Each wheel gets a [`SoilWheelTelemetry`] after
+//! every step. [`TerramechDebugPlugin`] draws contact patches, sinkage and
+//! force arrows with gizmos.
 //!
 //! A wheel on LETE sand in a windowless app, bevy_rapier3d at its defaults
 //! (`PostUpdate`), a fixed 60 Hz step:

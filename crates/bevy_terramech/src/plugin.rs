@@ -104,9 +104,9 @@ pub struct TerramechSetup(pub Result<InternedScheduleLabel, TerramechSetupError>
 /// `TimestepMode` (`Fixed`, `Variable` or `Interpolated`, with any
 /// substeps), through bevy_rapier3d's own `step_simulation`, with the
 /// plugin's pre-step before and post-step after each. So the
-/// [`SteppingStrategy`] is honoured the same way as in the Rapier layer
-/// (`SplitSteps { steps: 4 }` by default: each Rapier step becomes four),
-/// and the app's clocks and `TimestepMode` are left as the app set them.
+/// [`SteppingStrategy`] is honoured the same way as in the Rapier layer,
+/// with the same default ([`TerramechSettings::default`]), and the app's
+/// clocks and `TimestepMode` are left as the app set them.
 /// A set-up it cannot serve stops the app with a [`TerramechSetupError`].
 pub struct TerramechPlugin<U = ()> {
     settings: TerramechSettings,
