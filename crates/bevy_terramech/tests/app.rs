@@ -635,3 +635,51 @@ fn editing_the_telemetry_changes_nothing_physical() {
     assert!(kept[1] < R, "the wheel sank: {kept:?}");
     assert_eq!(kept, edited);
 }
+
+/// A wheel whose size is its collider's: a cylinder turned onto z gives
+/// its radius, height and axis; a shape with no wheel in it leaves the
+/// wheel rigid, and a given width completes a ball.
+#[test]
+fn a_soil_wheel_reads_its_size_from_its_collider() {
+    let mut app = app();
+    let world = app.world_mut();
+    spawn_sand(world);
+    let body = |world: &mut World, x: f32, collider: Collider, wheel: SoilWheel| {
+        world
+            .spawn((
+                RigidBody::Dynamic,
+                Transform::from_xyz(x, 1.0, 0.0),
+                children![(
+                    collider,
+                    Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+                    wheel,
+                )],
+            ))
+            .id()
+    };
+    let tyre = body(world, 0.0, Collider::cylinder(0.1, 0.3), SoilWheel::from_collider());
+    let ball = body(
+        world,
+        2.0,
+        Collider::ball(0.25),
+        SoilWheel::from_collider().with_width(0.15),
+    );
+    let cuboid = body(world, 4.0, Collider::cuboid(0.2, 0.2, 0.2), SoilWheel::from_collider());
+    for _ in 0..3 {
+        app.update();
+    }
+    let world = app.world_mut();
+    let child = |world: &World, e: Entity| world.get::<Children>(e).unwrap()[0];
+    let state = world.resource::<bevy_terramech::TerramechState>();
+    let wheel = |e: Entity| {
+        let handle = state.wheel(child(world, e))?;
+        let w = state.plugin.wheels.get(handle).unwrap();
+        Some((w.radius(), w.width(), w.axle()))
+    };
+    let (r, b, axle) = wheel(tyre).expect("a cylinder is read");
+    assert_eq!((r, b), (0.3, 0.2));
+    assert!((axle - Vec3::Z).length() < 1e-6, "{axle}");
+    let (r, b, _) = wheel(ball).expect("a ball with a width is read");
+    assert_eq!((r, b), (0.25, 0.15));
+    assert_eq!(wheel(cuboid), None, "a cuboid is no wheel");
+}
