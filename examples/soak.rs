@@ -28,9 +28,9 @@ const BOUNDS: Vec2 = Vec2::new(75.0, 36.0);
 const NORMAL_LIMIT_WEIGHTS: f32 = 20.0;
 
 /// The demo rover driven headless (the demo's physics: 60 Hz, Wong-Reece
-/// soils, the plugin at 240 Hz) by random throttle and steering held for
-/// 2 to 8 s each, brought back to its start when it leaves the terrain or
-/// rolls over.
+/// soils, each step split in four by the plugin) by random throttle and
+/// steering held for 2 to 8 s each, brought back to its start when it
+/// leaves the terrain or rolls over.
 ///
 /// Prints one JSON line: simulated_s, steps, commands, respawns,
 /// distance_m, max_speed_mps, max_sinkage_m, max_slip, max_normal_n,

@@ -657,14 +657,24 @@ fn a_soil_wheel_reads_its_size_from_its_collider() {
             ))
             .id()
     };
-    let tyre = body(world, 0.0, Collider::cylinder(0.1, 0.3), SoilWheel::from_collider());
+    let tyre = body(
+        world,
+        0.0,
+        Collider::cylinder(0.1, 0.3),
+        SoilWheel::from_collider(),
+    );
     let ball = body(
         world,
         2.0,
         Collider::ball(0.25),
         SoilWheel::from_collider().with_width(0.15),
     );
-    let cuboid = body(world, 4.0, Collider::cuboid(0.2, 0.2, 0.2), SoilWheel::from_collider());
+    let cuboid = body(
+        world,
+        4.0,
+        Collider::cuboid(0.2, 0.2, 0.2),
+        SoilWheel::from_collider(),
+    );
     for _ in 0..3 {
         app.update();
     }
