@@ -121,6 +121,7 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
                 physics.gravity,
                 &mut physics.bodies,
                 &physics.colliders,
+                &physics.broad_phase,
                 &physics.narrow_phase,
                 &mut physics.impulse_joints,
             )

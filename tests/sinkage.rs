@@ -239,6 +239,7 @@ fn pre_step_on(
         Vector::ZERO,
         &mut bodies,
         &colliders,
+        &broad,
         &narrow,
         &mut joints,
     );

@@ -51,6 +51,7 @@ fn rover_step(c: &mut Criterion) {
                 w.physics.gravity,
                 &mut w.physics.bodies,
                 &w.physics.colliders,
+                &w.physics.broad_phase,
                 &w.physics.narrow_phase,
                 &mut w.physics.impulse_joints,
             );

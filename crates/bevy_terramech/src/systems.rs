@@ -227,6 +227,7 @@ impl ContextStep<'_, '_, '_> {
                 self.gravity,
                 &mut self.bodies.bodies,
                 &self.colliders.colliders,
+                &self.simulation.broad_phase,
                 &self.simulation.narrow_phase,
                 &mut self.joints.impulse_joints,
             );

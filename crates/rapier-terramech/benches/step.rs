@@ -82,6 +82,7 @@ fn step(c: &mut Criterion) {
                 p.gravity,
                 &mut p.bodies,
                 &p.colliders,
+                &p.broad_phase,
                 &p.narrow_phase,
                 &mut p.impulse_joints,
             );

@@ -67,6 +67,7 @@ mod settings;
 mod soil;
 mod step;
 mod telemetry;
+pub mod vehicle;
 mod wheel;
 
 pub use hooks::TerramechHooks;
@@ -80,6 +81,10 @@ pub use telemetry::{ComponentTelemetry, ReactionComponent, WheelTelemetry};
 pub use terramech;
 
 use rapier3d::prelude::ColliderHandle;
+pub use vehicle::{
+    RaycastWheel, RaycastWheelBuilder, RaycastWheelTelemetry, SoilVehicle, SoilVehicleHandle,
+    SoilVehicleSet, Suspension,
+};
 pub use wheel::{ApplicationMode, Regularization, Wheel, WheelBuilder, WheelHandle, WheelSet};
 
 /// Invalid wheel or setting parameters.
@@ -91,6 +96,10 @@ pub enum TerramechError {
     /// The wheel's axle direction is zero or not finite.
     #[error("axle = [{0}, {1}, {2}] is invalid: expected a finite, non-zero direction")]
     Axle(f32, f32, f32),
+    /// A ray-cast wheel's vector (its `direction` or its
+    /// `connection_point`) is not finite, or a direction is zero.
+    #[error("{0} = [{1}, {2}, {3}] is invalid: expected a finite{4}")]
+    Vector(&'static str, f32, f32, f32, &'static str),
     /// [`WheelBuilder::from_collider`] was given a handle the collider set
     /// does not hold.
     #[error("collider {0:?} is not in the collider set")]

@@ -21,6 +21,7 @@ mod explicit;
 mod forces;
 mod joints;
 mod query;
+mod raycast;
 mod report;
 mod rows;
 mod state;
@@ -38,6 +39,7 @@ use crate::hooks::TerramechHooks;
 use crate::settings::{StepTimings, TerramechSettings};
 use crate::soil::SoilSet;
 use crate::telemetry::{ReactionComponent, WheelTelemetry};
+use crate::vehicle::SoilVehicleSet;
 use crate::wheel::{ApplicationMode, Wheel, WheelSet};
 pub(crate) use explicit::ExplicitWheel;
 use forces::{ForcePair, SavedForces};
@@ -49,9 +51,12 @@ pub struct Terramech {
     pub soils: SoilSet,
     /// The wheels.
     pub wheels: WheelSet,
+    /// The ray-cast vehicles.
+    pub vehicles: SoilVehicleSet,
     settings: TerramechSettings,
     anchor: Option<RigidBodyHandle>,
     saved: Vec<SavedForces>,
+    pushes: Vec<raycast::Push>,
     timings: StepTimings,
 }
 
@@ -64,6 +69,8 @@ struct StepContext<'a> {
     dt: f32,
     /// The magnitude of the world's gravity \[m/s^2\].
     gravity: f32,
+    /// The world's gravity \[m/s^2\].
+    gravity_ws: Vector,
 }
 
 impl Terramech {
@@ -173,6 +180,7 @@ impl Terramech {
                 gravity,
                 bodies,
                 colliders,
+                broad_phase,
                 narrow_phase,
                 impulse_joints,
             );
@@ -213,12 +221,14 @@ impl Terramech {
     /// that follow it). An engine that calls Rapier's pipeline itself
     /// follows the strategy with [`Terramech::split_steps`] and
     /// [`Terramech::pre_split_step`], as the Bevy plugin does.
+    #[allow(clippy::too_many_arguments)]
     pub fn pre_step(
         &mut self,
         params: &IntegrationParameters,
         gravity: Vector,
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
+        broad_phase: &BroadPhaseBvh,
         narrow_phase: &NarrowPhase,
         impulse_joints: &mut ImpulseJointSet,
     ) {
@@ -231,6 +241,7 @@ impl Terramech {
             gravity,
             bodies,
             colliders,
+            broad_phase,
             narrow_phase,
             impulse_joints,
         );
@@ -262,13 +273,16 @@ impl Terramech {
     /// `gravity` \[m/s^2\] (the world's, as passed to Rapier): runs the stages
     /// for every awake wheel and writes the rows (implicit) or the forces
     /// (explicit, evaluated in a caller's step's first split and held in the
-    /// others).
+    /// others), and steps the ray-cast vehicles' wheels, finding their
+    /// ground through `broad_phase`.
+    #[allow(clippy::too_many_arguments)]
     pub fn pre_split_step(
         &mut self,
         split: &SplitStep,
         gravity: Vector,
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
+        broad_phase: &BroadPhaseBvh,
         narrow_phase: &NarrowPhase,
         impulse_joints: &mut ImpulseJointSet,
     ) {
@@ -282,8 +296,10 @@ impl Terramech {
         let Self {
             soils,
             wheels,
+            vehicles,
             anchor,
             saved,
+            pushes,
             settings,
             ..
         } = self;
@@ -293,6 +309,7 @@ impl Terramech {
             substep_dt,
             dt: params.dt,
             gravity: gravity.length(),
+            gravity_ws: gravity,
         };
         for wheel in wheels.iter_mut() {
             // A sleeping wheel is not integrated: its rows, forces and
@@ -320,6 +337,19 @@ impl Terramech {
                 pre_step_wheel(wheel, &context, world);
             }
         }
+        for (_, vehicle) in vehicles.vehicles.iter_mut() {
+            let filter = QueryFilter::default()
+                .exclude_sensors()
+                .exclude_rigid_body(vehicle.chassis);
+            let queries = broad_phase.as_query_pipeline(
+                narrow_phase.query_dispatcher(),
+                bodies,
+                colliders,
+                filter,
+            );
+            raycast::pre_step(vehicle, &context, &queries, pushes);
+        }
+        raycast::apply(pushes, saved, bodies);
     }
 
     /// After the Rapier step: restores the bodies' user forces and reads the

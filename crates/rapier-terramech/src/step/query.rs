@@ -113,7 +113,7 @@ pub(crate) fn query(
 /// Whether `a` is the deeper contact; equal sinkages go to the lower
 /// collider index, so that the choice does not depend on the order the
 /// soils are visited in.
-fn deeper(a: &ContactFrame, b: &ContactFrame) -> bool {
+pub(crate) fn deeper(a: &ContactFrame, b: &ContactFrame) -> bool {
     match a.sinkage.total_cmp(&b.sinkage) {
         std::cmp::Ordering::Equal => a.soil.0.into_raw_parts() < b.soil.0.into_raw_parts(),
         order => order.is_gt(),
@@ -150,7 +150,7 @@ pub(crate) struct WheelShape {
 
 impl WheelShape {
     /// The farthest any point of the tread is from the centre \[m\].
-    fn reach(&self) -> f32 {
+    pub(crate) fn reach(&self) -> f32 {
         self.radius.hypot(self.half_width)
     }
 

@@ -1,0 +1,323 @@
+//! Ray-cast vehicles on soil: a chassis body whose wheels are not bodies,
+//! each with its own spin and suspension, in the vocabulary of Rapier's
+//! `DynamicRayCastVehicleController` (chassis connection point,
+//! suspension direction, axle, rest length, travel, stiffness, damping).
+//!
+//! Each wheel's contact is its cylinder's, against the colliders under it
+//! (the body wheels' query, so a wheel on a ridge or a kerb does not fall
+//! into a gap): on a soil collider it sinks by the model and meets the
+//! soil's reaction; on any other collider it is a rigid wheel with that
+//! collider's friction. The wheel is massless along its suspension, so the
+//! suspension carries what the soil bears at the wheel's sinkage. Its
+//! spin and the chassis meet in bounded rows solved in closed form before
+//! each Rapier step (the paper's rows, between the wheel's inertia and
+//! the chassis' effective mass at the contact): a row can only stop the
+//! slip it acts on, never reverse it, so the spin is stable at any step.
+//! The forces on the chassis are applied for the Rapier step, as Rapier's
+//! controller applies its impulses.
+
+use rapier3d::data::{Arena, Index};
+use rapier3d::prelude::*;
+
+use crate::TerramechError;
+use crate::telemetry::WheelTelemetry;
+
+/// A wheel's suspension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Suspension {
+    /// Rest length \[m\], in (0, 100]: the hub's distance from the
+    /// chassis connection point along the suspension direction when the
+    /// spring is relaxed.
+    pub rest_length: f32,
+    /// Travel either side of the rest length \[m\], in [0, rest_length].
+    pub travel: f32,
+    /// Spring stiffness \[N/m\], in (0, 1e9].
+    pub stiffness: f32,
+    /// Damping \[N s/m\], in [0, 1e9], on the suspension's rate.
+    pub damping: f32,
+    /// The largest force it carries \[N\], in (0, 1e12].
+    pub max_force: f32,
+}
+
+impl Suspension {
+    /// A suspension of `rest_length` \[m\], `stiffness` \[N/m\] and
+    /// `damping` \[N s/m\]; its travel is half the rest length and its
+    /// largest force 1e12 N (unbounded in practice).
+    pub fn new(rest_length: f32, stiffness: f32, damping: f32) -> Self {
+        Self {
+            rest_length,
+            travel: 0.5 * rest_length,
+            stiffness,
+            damping,
+            max_force: 1e12,
+        }
+    }
+
+    fn validate(&self) -> Result<(), TerramechError> {
+        use terramech::Domain;
+        let check = |field, value: f32, unit, domain| {
+            terramech::error::check(field, f64::from(value), unit, domain).map(|_| ())
+        };
+        check(
+            "rest_length",
+            self.rest_length,
+            "m",
+            Domain::LeftOpen(0.0, 100.0),
+        )?;
+        check(
+            "travel",
+            self.travel,
+            "m",
+            Domain::Closed(0.0, f64::from(self.rest_length)),
+        )?;
+        check(
+            "stiffness",
+            self.stiffness,
+            "N/m",
+            Domain::LeftOpen(0.0, 1e9),
+        )?;
+        check("damping", self.damping, "N s/m", Domain::Closed(0.0, 1e9))?;
+        check(
+            "max_force",
+            self.max_force,
+            "N",
+            Domain::LeftOpen(0.0, 1e12),
+        )?;
+        Ok(())
+    }
+}
+
+/// Builds a [`RaycastWheel`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct RaycastWheelBuilder {
+    connection_point_cs: Vector,
+    direction_cs: Vector,
+    axle_cs: Vector,
+    suspension: Suspension,
+    radius: f32,
+    width: f32,
+    inertia: f32,
+    grousers: Option<terramech::Grousers>,
+}
+
+impl RaycastWheelBuilder {
+    /// A wheel hung at `connection_point_cs` (chassis frame \[m\]) on
+    /// `suspension`, of `radius` and `width` \[m\], each in (0, 100], and
+    /// spin `inertia` \[kg m^2\], in (0, 1e6]. The suspension points down
+    /// the chassis' -Y and the axle along its -Z (x forward, y up), unless
+    /// set.
+    pub fn new(
+        connection_point_cs: Vector,
+        suspension: Suspension,
+        radius: f32,
+        width: f32,
+        inertia: f32,
+    ) -> Self {
+        Self {
+            connection_point_cs,
+            direction_cs: -Vector::Y,
+            axle_cs: -Vector::Z,
+            suspension,
+            radius,
+            width,
+            inertia,
+            grousers: None,
+        }
+    }
+
+    /// The suspension direction in the chassis frame, from the connection
+    /// point towards the wheel (any non-zero length).
+    pub fn direction(mut self, direction_cs: Vector) -> Self {
+        self.direction_cs = direction_cs;
+        self
+    }
+
+    /// The axle in the chassis frame (any non-zero length); a positive
+    /// spin about it rolls the wheel forward.
+    pub fn axle(mut self, axle_cs: Vector) -> Self {
+        self.axle_cs = axle_cs;
+        self
+    }
+
+    /// Lugs on the rim (see [`terramech::Grousers`]).
+    pub fn grousers(mut self, grousers: terramech::Grousers) -> Self {
+        self.grousers = Some(grousers);
+        self
+    }
+
+    /// Validates the wheel.
+    pub fn build(self) -> Result<RaycastWheel, TerramechError> {
+        self.suspension.validate()?;
+        let mut geometry = terramech::Wheel::new(f64::from(self.radius), f64::from(self.width))?;
+        if let Some(grousers) = self.grousers {
+            geometry = geometry.with_grousers(grousers);
+        }
+        terramech::error::check(
+            "inertia",
+            f64::from(self.inertia),
+            "kg m^2",
+            terramech::Domain::LeftOpen(0.0, 1e6),
+        )?;
+        let unit = |field, v: Vector| {
+            let length = v.length();
+            (length.is_finite() && length > 1e-6)
+                .then(|| v / length)
+                .ok_or(TerramechError::Vector(
+                    field,
+                    v.x,
+                    v.y,
+                    v.z,
+                    ", non-zero direction",
+                ))
+        };
+        let direction_cs = unit("direction", self.direction_cs)?;
+        let axle_cs = unit("axle", self.axle_cs)?;
+        let p = self.connection_point_cs;
+        if !p.is_finite() {
+            return Err(TerramechError::Vector(
+                "connection_point",
+                p.x,
+                p.y,
+                p.z,
+                " point",
+            ));
+        }
+        Ok(RaycastWheel {
+            connection_point_cs: self.connection_point_cs,
+            direction_cs,
+            axle_cs,
+            suspension: self.suspension,
+            geometry,
+            inertia: self.inertia,
+            engine_torque: 0.0,
+            brake: 0.0,
+            steering: 0.0,
+            spin: 0.0,
+            suspension_length: self.suspension.rest_length,
+            sinkage: None,
+            telemetry: RaycastWheelTelemetry::default(),
+        })
+    }
+}
+
+/// What a ray-cast wheel reports after each step: the body wheels'
+/// telemetry (the applied components are what its rows applied), and its
+/// suspension and spin.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RaycastWheelTelemetry {
+    /// As a body wheel's.
+    pub wheel: WheelTelemetry,
+    /// The hub's distance from the connection point \[m\].
+    pub suspension_length: f32,
+    /// The force the suspension carries \[N\].
+    pub suspension_force: f32,
+    /// The spin \[rad/s\], positive rolling forward.
+    pub spin: f32,
+}
+
+/// A wheel of a [`SoilVehicle`]: its geometry, the controls the user sets
+/// before each step, and its state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaycastWheel {
+    pub(crate) connection_point_cs: Vector,
+    pub(crate) direction_cs: Vector,
+    pub(crate) axle_cs: Vector,
+    pub(crate) suspension: Suspension,
+    pub(crate) geometry: terramech::Wheel,
+    pub(crate) inertia: f32,
+    /// Drive torque about the axle \[N m\], positive forward.
+    pub engine_torque: f32,
+    /// Brake torque \[N m\], >= 0: it slows the spin and never reverses it.
+    pub brake: f32,
+    /// Steering angle \[rad\] about the suspension direction.
+    pub steering: f32,
+    pub(crate) spin: f32,
+    pub(crate) suspension_length: f32,
+    /// The sinkage the soil under it has yielded to \[m\], None off the
+    /// soil: a plastic soil's memory, never read back from the telemetry.
+    pub(crate) sinkage: Option<f32>,
+    pub(crate) telemetry: RaycastWheelTelemetry,
+}
+
+impl RaycastWheel {
+    /// The spin \[rad/s\], positive rolling forward.
+    pub fn spin(&self) -> f32 {
+        self.spin
+    }
+
+    /// Sets the spin \[rad/s\] (a vehicle set rolling).
+    pub fn set_spin(&mut self, spin: f32) {
+        if spin.is_finite() {
+            self.spin = spin;
+        }
+    }
+
+    /// The wheel's geometry.
+    pub fn geometry(&self) -> &terramech::Wheel {
+        &self.geometry
+    }
+
+    /// The last step's telemetry.
+    pub fn telemetry(&self) -> &RaycastWheelTelemetry {
+        &self.telemetry
+    }
+}
+
+/// A chassis body and its ray-cast wheels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SoilVehicle {
+    /// The chassis.
+    pub chassis: RigidBodyHandle,
+    /// The wheels.
+    pub wheels: Vec<RaycastWheel>,
+}
+
+impl SoilVehicle {
+    /// A vehicle of `chassis` (a dynamic body) with `wheels`.
+    pub fn new(chassis: RigidBodyHandle, wheels: Vec<RaycastWheel>) -> Self {
+        Self { chassis, wheels }
+    }
+}
+
+/// The handle of a vehicle in a [`SoilVehicleSet`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct SoilVehicleHandle(pub Index);
+
+/// The ray-cast vehicles.
+#[derive(Debug, Clone, Default)]
+pub struct SoilVehicleSet {
+    pub(crate) vehicles: Arena<SoilVehicle>,
+}
+
+impl SoilVehicleSet {
+    /// Registers `vehicle`.
+    pub fn insert(&mut self, vehicle: SoilVehicle) -> SoilVehicleHandle {
+        SoilVehicleHandle(self.vehicles.insert(vehicle))
+    }
+
+    /// Unregisters a vehicle.
+    pub fn remove(&mut self, handle: SoilVehicleHandle) -> Option<SoilVehicle> {
+        self.vehicles.remove(handle.0)
+    }
+
+    /// The vehicle of `handle`.
+    pub fn get(&self, handle: SoilVehicleHandle) -> Option<&SoilVehicle> {
+        self.vehicles.get(handle.0)
+    }
+
+    /// The vehicle of `handle`, mutably (to set its controls).
+    pub fn get_mut(&mut self, handle: SoilVehicleHandle) -> Option<&mut SoilVehicle> {
+        self.vehicles.get_mut(handle.0)
+    }
+
+    /// Number of vehicles.
+    pub fn len(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.vehicles.is_empty()
+    }
+}

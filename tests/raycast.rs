@@ -1,0 +1,314 @@
+//! Ray-cast vehicles on soil: the paper's single wheel as a ray-cast wheel
+//! against the history-free steady state, and a ray-cast car set down on
+//! the stiffest and the softest presets at real-time steps.
+
+use rapier_terramech::{RaycastWheelBuilder, SoilVehicle, SoilVehicleHandle, Suspension};
+use rapier3d::prelude::*;
+use terramech::steady::{Actuation, single_wheel_steady_state};
+use terramech::{Model, Preset, Support, Wheel};
+use testbed::rig::{G, INERTIA, LOAD, MASS, RADIUS, WIDTH};
+use testbed::world::SoilWorld;
+
+/// The section 4.2 rig with its wheel hung on a stiff, critically damped
+/// suspension under a 116 kg chassis that moves along x and z only.
+struct RaycastRig {
+    world: SoilWorld,
+    chassis: RigidBodyHandle,
+    vehicle: SoilVehicleHandle,
+}
+
+const STIFFNESS: f32 = 5.0e4;
+const REST_LENGTH: f32 = 0.3;
+
+impl RaycastRig {
+    fn new(model: Model, dt: f32) -> Self {
+        let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
+        let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
+        let compression = MASS * G / STIFFNESS;
+        let chassis = world.physics.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(
+                    0.0,
+                    0.0,
+                    RADIUS - z0 + REST_LENGTH - compression,
+                ))
+                .enabled_translations(true, false, true)
+                .enabled_rotations(false, false, false)
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, MASS, Vector::ONE)),
+        );
+        let damping = 2.0 * (STIFFNESS * MASS).sqrt();
+        let wheel = RaycastWheelBuilder::new(
+            Vector::ZERO,
+            Suspension::new(REST_LENGTH, STIFFNESS, damping),
+            RADIUS,
+            WIDTH,
+            INERTIA,
+        )
+        .direction(-Vector::Z)
+        .axle(Vector::Y)
+        .build()
+        .unwrap();
+        let plugin = world.plugin.as_mut().unwrap();
+        let vehicle = plugin
+            .vehicles
+            .insert(SoilVehicle::new(chassis, vec![wheel]));
+        Self {
+            world,
+            chassis,
+            vehicle,
+        }
+    }
+
+    fn step(&mut self, torque: f32, pull: f32) {
+        let w = &mut self.world;
+        let plugin = w.plugin.as_mut().unwrap();
+        plugin.vehicles.get_mut(self.vehicle).unwrap().wheels[0].engine_torque = torque;
+        let b = &mut w.physics.bodies[self.chassis];
+        b.reset_forces(false);
+        let direction = if b.linvel().x < 0.0 { -1.0 } else { 1.0 };
+        b.add_force(Vector::X * (-pull * direction), true);
+        plugin.step_world(&mut w.physics, &(), &());
+    }
+
+    fn spin(&self) -> f32 {
+        let plugin = self.world.plugin.as_ref().unwrap();
+        plugin.vehicles.get(self.vehicle).unwrap().wheels[0].spin()
+    }
+
+    fn vx(&self) -> f32 {
+        self.world.physics.bodies[self.chassis].linvel().x
+    }
+}
+
+/// Section 4.2 (eq. 19 actuation with T_max, a pull against the motion):
+/// the ray-cast wheel's end-of-run slip, spin and speed are within 1% of
+/// the steady state the model predicts without simulating, as the body
+/// wheel's are (`tests/paper_section4.rs`).
+#[test]
+fn the_papers_wheel_as_a_raycast_wheel_reaches_the_predicted_steady_state() {
+    let wong_reece = Model::from(Preset::Table1);
+    for (t_max, pull) in [(150.0, 150.0), (250.0, 250.0)] {
+        for dt in [1.0 / 60.0, 1.0 / 30.0] {
+            let mut rig = RaycastRig::new(wong_reece, dt);
+            let actuation = Actuation::paper(t_max).unwrap();
+            for _ in 0..(30.0 / dt) as usize {
+                let torque = actuation.torque(f64::from(rig.spin())) as f32;
+                rig.step(torque, pull);
+                assert!(rig.vx().is_finite() && rig.spin().is_finite());
+            }
+            let predicted = single_wheel_steady_state(
+                &wong_reece,
+                &Wheel::paper(),
+                Support::Load(LOAD),
+                f64::from(pull),
+                &actuation,
+            )
+            .unwrap();
+            let (vx, omega) = (f64::from(rig.vx()), f64::from(rig.spin()));
+            let slip = 1.0 - vx / (f64::from(RADIUS) * omega);
+            let checks = [
+                ("slip", slip, predicted.point.slip),
+                ("omega", omega, predicted.omega),
+                ("v_x", vx, predicted.vx),
+            ];
+            for (name, got, want) in checks {
+                assert!(
+                    (got - want).abs() < 0.01 * want.abs(),
+                    "T_max {t_max}, dt {dt}: {name} {got} against {want}"
+                );
+            }
+        }
+    }
+}
+
+/// A 1200 kg ray-cast car with four 0.35 m wheels on springs of 40 kN/m,
+/// set down at rest with its wheels on the surface of `model`'s box.
+fn car(model: Model, dt: f32, gravity: f32) -> (SoilWorld, RigidBodyHandle, SoilVehicleHandle) {
+    let (world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
+    car_in(world, gravity)
+}
+
+/// [`car`] in `world`, whose ground's top face is z = 0.
+fn car_in(mut world: SoilWorld, gravity: f32) -> (SoilWorld, RigidBodyHandle, SoilVehicleHandle) {
+    world.physics.gravity = Vector::new(0.0, 0.0, -gravity);
+    let (radius, width, rest, stiffness) = (0.35, 0.25, 0.4, 4.0e4);
+    let quarter = 1200.0 / 4.0;
+    let damping = 2.0 * (stiffness * quarter).sqrt();
+    // The connection points are 0.15 m below the chassis' centre.
+    let height = radius + rest + 0.15;
+    let chassis = world.physics.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.0, 0.0, height))
+            .can_sleep(false),
+    );
+    world.physics.colliders.insert_with_parent(
+        ColliderBuilder::cuboid(1.0, 0.5, 0.15).mass(1200.0),
+        chassis,
+        &mut world.physics.bodies,
+    );
+    let wheels = [(0.9, 0.6), (0.9, -0.6), (-0.9, 0.6), (-0.9, -0.6)]
+        .map(|(x, y)| {
+            RaycastWheelBuilder::new(
+                Vector::new(x, y, -0.15),
+                Suspension::new(rest, stiffness, damping),
+                radius,
+                width,
+                1.2,
+            )
+            .direction(-Vector::Z)
+            .axle(Vector::Y)
+            .build()
+            .unwrap()
+        })
+        .to_vec();
+    let plugin = world.plugin.as_mut().unwrap();
+    let vehicle = plugin.vehicles.insert(SoilVehicle::new(chassis, wheels));
+    (world, chassis, vehicle)
+}
+
+/// Set down at rest on heavy clay (the stiffest preset), LETE sand and
+/// snow (the softest), at 1/60 and 1/30 s, under Earth and Moon gravity:
+/// nothing goes non-finite, the chassis never falls through, every wheel
+/// stays on the soil and the car comes to rest.
+#[test]
+fn a_raycast_car_set_down_on_the_stiffest_and_softest_soils_comes_to_rest() {
+    for preset in [Preset::HeavyClay, Preset::LeteSand, Preset::Snow] {
+        for dt in [1.0 / 60.0, 1.0 / 30.0] {
+            for gravity in [9.81, 1.62] {
+                let what = format!("{preset:?} at dt {dt}, g {gravity}");
+                let (mut world, chassis, vehicle) = car(Model::from(preset), dt, gravity);
+                for _ in 0..(8.0 / dt) as usize {
+                    let plugin = world.plugin.as_mut().unwrap();
+                    plugin.step_world(&mut world.physics, &(), &());
+                    let z = world.physics.bodies[chassis].translation().z;
+                    assert!(z.is_finite() && z > 0.1, "{what}: chassis at z = {z}");
+                }
+                let body = &world.physics.bodies[chassis];
+                let speed = body.linvel().length();
+                assert!(speed < 0.01, "{what}: still moving at {speed} m/s");
+                let plugin = world.plugin.as_ref().unwrap();
+                for w in &plugin.vehicles.get(vehicle).unwrap().wheels {
+                    let t = w.telemetry();
+                    assert!(t.wheel.in_contact && t.spin.is_finite(), "{what}: {t:?}");
+                }
+            }
+        }
+    }
+}
+
+/// Loaded quasi-statically (gravity rising along a smoothstep over 6 s, as
+/// the body wheels' car is loaded in `tests/any_vehicle.rs`), the
+/// suspensions carry the weight within 2% and each wheel sits within 2% of
+/// the static sinkage of the normal force it reports (the model's,
+/// history-free), on heavy clay, LETE sand and snow, on Earth and the Moon
+/// (on Earth the snow holds the wheels at their axles, flagged clamped).
+#[test]
+fn loaded_slowly_each_raycast_wheel_sits_at_its_loads_static_sinkage() {
+    let geometry = Wheel::new(0.35, 0.25).unwrap();
+    for preset in [Preset::HeavyClay, Preset::LeteSand, Preset::Snow] {
+        let model = Model::from(preset);
+        for gravity in [9.81, 1.62] {
+            let what = format!("{preset:?}, g {gravity}");
+            let dt = 1.0 / 60.0;
+            let (mut world, _, vehicle) = car(model, dt, 0.0);
+            let (ramp, hold) = (6.0, 2.0);
+            for k in 0..((ramp + hold) / dt) as usize {
+                let t = (k as f32 * dt / ramp).min(1.0);
+                let g = gravity * t * t * (3.0 - 2.0 * t);
+                world.physics.gravity = Vector::new(0.0, 0.0, -g);
+                let plugin = world.plugin.as_mut().unwrap();
+                plugin.step_world(&mut world.physics, &(), &());
+            }
+            let plugin = world.plugin.as_ref().unwrap();
+            let wheels = &plugin.vehicles.get(vehicle).unwrap().wheels;
+            let carried: f32 = wheels.iter().map(|w| w.telemetry().suspension_force).sum();
+            let weight = 1200.0 * gravity;
+            assert!(
+                (carried - weight).abs() < 0.02 * weight,
+                "{what}: the suspensions carry {carried} N of {weight} N"
+            );
+            for w in wheels {
+                let t = w.telemetry();
+                let normal = f64::from(t.wheel.components[0].applied);
+                // Snow cannot carry a quarter of the car on Earth: the
+                // wheel is held at its axle, and says so.
+                let Ok(z) = model.sinkage_for_load(&geometry, normal, 0.0) else {
+                    assert!(
+                        t.wheel.clamped,
+                        "{what}: {normal} N on the snow, not clamped"
+                    );
+                    continue;
+                };
+                let z = z as f32;
+                assert!(
+                    (t.wheel.sinkage - z).abs() < 0.02 * z,
+                    "{what}: sinkage {} against {z} for {normal} N",
+                    t.wheel.sinkage
+                );
+            }
+        }
+    }
+}
+
+/// On a collider that is not soil the wheels are rigid ray-cast wheels: at
+/// rest each spring carries a quarter of the weight at the compression
+/// that quarter gives it, and driven the car accelerates at what its
+/// torque and the ground's friction allow.
+#[test]
+fn on_rigid_ground_a_raycast_car_rests_on_its_springs_and_drives() {
+    let mut world = SoilWorld::new(1.0 / 60.0, true);
+    world.physics.colliders.insert(
+        ColliderBuilder::cuboid(1000.0, 1000.0, 1.0)
+            .translation(Vector::new(0.0, 0.0, -1.0))
+            .friction(0.8),
+    );
+    let (mut world, chassis, vehicle) = car_in(world, 9.81);
+    let step = |world: &mut SoilWorld| {
+        let plugin = world.plugin.as_mut().unwrap();
+        plugin.step_world(&mut world.physics, &(), &());
+    };
+    for _ in 0..480 {
+        step(&mut world);
+    }
+    let plugin = world.plugin.as_ref().unwrap();
+    for w in &plugin.vehicles.get(vehicle).unwrap().wheels {
+        let t = w.telemetry();
+        let quarter = 1200.0 * 9.81 / 4.0;
+        assert!(t.wheel.in_contact && t.wheel.soil.is_none(), "{t:?}");
+        assert!(
+            (t.suspension_force - quarter).abs() < 0.02 * quarter,
+            "{t:?}"
+        );
+        let compression = 0.4 - t.suspension_length;
+        assert!((compression - quarter / 4.0e4).abs() < 0.02 * quarter / 4.0e4);
+    }
+    // 200 N m per wheel: 571 N at each 0.35 m rim, within the friction.
+    for _ in 0..60 {
+        let plugin = world.plugin.as_mut().unwrap();
+        for w in &mut plugin.vehicles.get_mut(vehicle).unwrap().wheels {
+            w.engine_torque = 200.0;
+        }
+        step(&mut world);
+    }
+    let v = world.physics.bodies[chassis].linvel().x;
+    // m a = 4 T / r less what spins the wheels up: I a / r^2 per wheel.
+    let a = 4.0 * 200.0 / 0.35 / (1200.0 + 4.0 * 1.2 / (0.35 * 0.35));
+    assert!((v - a).abs() < 0.03 * a, "{v} m/s after 1 s, against {a}");
+}
+
+/// Driven with 300 N m per wheel on LETE sand, where the steady state gives
+/// that torque a positive pull, the car drives off.
+#[test]
+fn driven_on_sand_a_raycast_car_drives_off() {
+    let (mut world, chassis, vehicle) = car(Model::from(Preset::LeteSand), 1.0 / 60.0, 9.81);
+    for k in 0..360 {
+        let plugin = world.plugin.as_mut().unwrap();
+        for w in &mut plugin.vehicles.get_mut(vehicle).unwrap().wheels {
+            w.engine_torque = if k < 60 { 0.0 } else { 300.0 };
+        }
+        plugin.step_world(&mut world.physics, &(), &());
+    }
+    let v = world.physics.bodies[chassis].linvel().x;
+    assert!(v > 1.0, "{v} m/s after 5 s of drive");
+}
