@@ -312,3 +312,94 @@ fn driven_on_sand_a_raycast_car_drives_off() {
     let v = world.physics.bodies[chassis].linvel().x;
     assert!(v > 1.0, "{v} m/s after 5 s of drive");
 }
+
+/// The demo's rover built both ways, its wheels on revolute joints and as
+/// its ray-cast twin, driven at full throttle by the same motors on three
+/// soils: both reach the steady state the model predicts for a quarter of
+/// the rover's weight at zero pull (history-free), speed, slip and sinkage
+/// within 2%. (On dry sand and lunar regolith that steady state is at a
+/// slightly negative slip, which neither rover settles at: both run 2-3%
+/// slower, within 0.6% of each other.)
+#[test]
+fn the_rover_and_its_raycast_twin_reach_the_same_steady_state() {
+    use testbed::rover::{RaycastRover, Rover, RoverSpec, motor};
+    let spec = RoverSpec::default();
+    let dt = 1.0 / 60.0;
+    let load = f64::from((spec.chassis_mass + 4.0 * spec.wheel_mass) / 4.0 * G);
+    let wheel = Wheel::new(f64::from(spec.wheel_radius), f64::from(spec.wheel_width)).unwrap();
+    for preset in [Preset::LeteSand, Preset::SandyLoam, Preset::ClayeySoil] {
+        let model = Model::from(preset);
+        let predicted =
+            single_wheel_steady_state(&model, &wheel, Support::Load(load), 0.0, &motor()).unwrap();
+        // Mean over the wheels: speed, slip and sinkage.
+        let check = |what: &str, v: f32, slip: f32, sinkage: f32| {
+            let checks = [
+                ("speed", f64::from(v), predicted.vx),
+                ("slip", f64::from(slip), predicted.point.slip),
+                ("sinkage", f64::from(sinkage), predicted.point.sinkage),
+            ];
+            for (name, got, want) in checks {
+                assert!(
+                    (got - want).abs() < 0.02 * want.abs(),
+                    "{preset:?}, {what}: {name} {got} against the steady state's {want}"
+                );
+            }
+        };
+        let seconds = 25.0;
+        let steps = (seconds / dt) as usize;
+        let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
+        let rover = Rover::spawn_in(
+            &mut world,
+            Pose::IDENTITY,
+            rapier_terramech::ApplicationMode::Implicit,
+            rapier_terramech::Regularization::default(),
+        );
+        for _ in 0..steps {
+            let torques = rover.motor_torques(&world.physics.bodies, 1.0);
+            rover.drive(&mut world.physics.bodies, torques);
+            let plugin = world.plugin.as_mut().unwrap();
+            plugin.step_world(&mut world.physics, &(), &());
+        }
+        let plugin = world.plugin.as_ref().unwrap();
+        let telemetry: Vec<_> = rover
+            .wheels
+            .unwrap()
+            .map(|h| *plugin.wheels.get(h).unwrap().telemetry())
+            .to_vec();
+        let mean = |f: fn(&rapier_terramech::WheelTelemetry) -> f32| {
+            telemetry.iter().map(f).sum::<f32>() / 4.0
+        };
+        let v = world.physics.bodies[rover.chassis].linvel().x;
+        check("body wheels", v, mean(|t| t.slip), mean(|t| t.sinkage));
+
+        let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
+        let twin = {
+            let physics = &mut world.physics;
+            let plugin = world.plugin.as_mut().unwrap();
+            RaycastRover::spawn(
+                &spec,
+                Pose::IDENTITY,
+                &mut physics.bodies,
+                &mut physics.colliders,
+                plugin,
+            )
+        };
+        for _ in 0..steps {
+            let plugin = world.plugin.as_mut().unwrap();
+            twin.drive(plugin, 1.0);
+            plugin.step_world(&mut world.physics, &(), &());
+        }
+        let plugin = world.plugin.as_ref().unwrap();
+        let wheels = &plugin.vehicles.get(twin.vehicle).unwrap().wheels;
+        let mean = |f: fn(&rapier_terramech::RaycastWheelTelemetry) -> f32| {
+            wheels.iter().map(|w| f(w.telemetry())).sum::<f32>() / 4.0
+        };
+        let v = world.physics.bodies[twin.chassis].linvel().x;
+        check(
+            "ray-cast twin",
+            v,
+            mean(|t| t.wheel.slip),
+            mean(|t| t.wheel.sinkage),
+        );
+    }
+}

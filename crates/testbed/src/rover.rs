@@ -2,7 +2,10 @@
 //! world (z up, heading +x): a chassis box and four driven wheels on
 //! revolute joints, each wheel a soil wheel of the plugin.
 
-use rapier_terramech::{ApplicationMode, Regularization, Terramech, WheelBuilder, WheelHandle};
+use rapier_terramech::{
+    ApplicationMode, RaycastWheelBuilder, Regularization, SoilVehicle, SoilVehicleHandle,
+    Suspension, Terramech, WheelBuilder, WheelHandle,
+};
 use rapier3d::prelude::*;
 use terramech::steady::Actuation;
 
@@ -214,6 +217,86 @@ impl Rover {
             if let Some(wheel) = bodies.get_mut(*body) {
                 wheel.reset_torques(true);
                 wheel.add_torque(axle * torque, true);
+            }
+        }
+    }
+}
+
+/// The rover's ray-cast twin: the same chassis carrying the wheels' masses,
+/// four ray-cast wheels of the same size and spin inertia (a uniform disc
+/// of the wheel's mass) at the wheel centres, on stiff, critically damped
+/// suspensions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaycastRover {
+    /// The chassis body.
+    pub chassis: RigidBodyHandle,
+    /// Its vehicle in the plugin.
+    pub vehicle: SoilVehicleHandle,
+}
+
+/// The twin's suspension stiffness per wheel \[N/m\]: its natural
+/// frequency under a wheel's share of the rover is 29 rad/s, stiff against
+/// the soil's sinkage and slow against a 60 Hz step split in four.
+pub const RAYCAST_SUSPENSION_STIFFNESS: f32 = 1.0e5;
+
+/// The twin's suspension rest length \[m\].
+pub const RAYCAST_REST_LENGTH: f32 = 0.2;
+
+impl RaycastRover {
+    /// Spawns the twin of [`Rover::spawn`]'s rover (wheels' lowest points
+    /// on the plane z = 0 of `pose`) into `bodies`, `colliders` and
+    /// `plugin`.
+    pub fn spawn(
+        spec: &RoverSpec,
+        pose: Pose,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+        plugin: &mut Terramech,
+    ) -> Self {
+        let total = spec.chassis_mass + 4.0 * spec.wheel_mass;
+        let quarter = total / 4.0;
+        // The wheels touch the ground on relaxed springs, their centres r
+        // above it; the connection points are 0.1 m below the chassis'
+        // centre.
+        let chassis_height = spec.wheel_radius + RAYCAST_REST_LENGTH + 0.1;
+        let chassis = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(pose * Pose::from_translation(Vector::new(0.0, 0.0, chassis_height))),
+        );
+        let h = spec.chassis_half_extents;
+        colliders.insert_with_parent(
+            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(total),
+            chassis,
+            bodies,
+        );
+        let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+        let damping = 2.0 * (RAYCAST_SUSPENSION_STIFFNESS * quarter).sqrt();
+        let inertia = 0.5 * spec.wheel_mass * spec.wheel_radius * spec.wheel_radius;
+        let wheels = [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
+            .map(|(x, y)| {
+                RaycastWheelBuilder::new(
+                    Vector::new(x, y, -0.1),
+                    Suspension::new(RAYCAST_REST_LENGTH, RAYCAST_SUSPENSION_STIFFNESS, damping),
+                    spec.wheel_radius,
+                    spec.wheel_width,
+                    inertia,
+                )
+                .direction(-Vector::Z)
+                .axle(Vector::Y)
+                .build()
+                .expect("the twin's wheel parameters are valid")
+            })
+            .to_vec();
+        let vehicle = plugin.vehicles.insert(SoilVehicle::new(chassis, wheels));
+        Self { chassis, vehicle }
+    }
+
+    /// Sets each wheel's drive to [`motor_torque`] at `throttle` in [-1, 1]
+    /// at its spin.
+    pub fn drive(&self, plugin: &mut Terramech, throttle: f32) {
+        if let Some(vehicle) = plugin.vehicles.get_mut(self.vehicle) {
+            for wheel in &mut vehicle.wheels {
+                wheel.engine_torque = motor_torque(throttle, wheel.spin());
             }
         }
     }

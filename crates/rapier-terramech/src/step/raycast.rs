@@ -223,6 +223,9 @@ fn wheel_step(
         (spin + braked).min(0.0)
     };
     let airborne = |wheel: &mut RaycastWheel, spin: f32| {
+        // A non-finite control (a NaN torque) stops the wheel, never the
+        // world.
+        let spin = if spin.is_finite() { spin } else { 0.0 };
         wheel.spin = spin;
         wheel.suspension_length = l_free;
         wheel.sinkage = None;
