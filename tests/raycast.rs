@@ -403,3 +403,183 @@ fn the_rover_and_its_raycast_twin_reach_the_same_steady_state() {
         );
     }
 }
+
+/// Faults a game meets: a NaN drive torque, a car dropped upside down, a
+/// car in the air, its chassis removed. Nothing panics, nothing non-finite
+/// reaches the world.
+#[test]
+fn a_raycast_car_survives_nan_controls_flips_flight_and_removal() {
+    let model = Model::from(Preset::LeteSand);
+    let finite = |world: &SoilWorld| {
+        world
+            .physics
+            .bodies
+            .iter()
+            .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())
+    };
+    let step = |world: &mut SoilWorld| {
+        let plugin = world.plugin.as_mut().unwrap();
+        plugin.step_world(&mut world.physics, &(), &());
+    };
+    // A NaN torque on one wheel.
+    let (mut world, _, vehicle) = car(model, 1.0 / 60.0, 9.81);
+    world
+        .plugin
+        .as_mut()
+        .unwrap()
+        .vehicles
+        .get_mut(vehicle)
+        .unwrap()
+        .wheels[0]
+        .engine_torque = f32::NAN;
+    for _ in 0..120 {
+        step(&mut world);
+    }
+    assert!(finite(&world));
+    let wheels = &world
+        .plugin
+        .as_ref()
+        .unwrap()
+        .vehicles
+        .get(vehicle)
+        .unwrap()
+        .wheels;
+    assert!(wheels.iter().all(|w| w.spin().is_finite()));
+    // Upside down, dropped from 1 m.
+    let (mut world, chassis, _) = car(model, 1.0 / 60.0, 9.81);
+    let body = &mut world.physics.bodies[chassis];
+    body.set_position(
+        Pose::from_parts(
+            Vector::new(0.0, 0.0, 1.5),
+            Rotation::from_axis_angle(Vector::X, std::f32::consts::PI),
+        ),
+        true,
+    );
+    for _ in 0..240 {
+        step(&mut world);
+    }
+    assert!(finite(&world));
+    // In the air, driven: the wheels spin up, the chassis falls freely.
+    let (mut world, chassis, vehicle) = car(model, 1.0 / 60.0, 9.81);
+    world.physics.bodies[chassis].set_translation(Vector::new(0.0, 0.0, 20.0), true);
+    for w in &mut world
+        .plugin
+        .as_mut()
+        .unwrap()
+        .vehicles
+        .get_mut(vehicle)
+        .unwrap()
+        .wheels
+    {
+        w.engine_torque = 10.0;
+    }
+    for _ in 0..30 {
+        step(&mut world);
+    }
+    let wheels = &world
+        .plugin
+        .as_ref()
+        .unwrap()
+        .vehicles
+        .get(vehicle)
+        .unwrap()
+        .wheels;
+    for w in wheels {
+        // 0.5 s of 10 N m on 1.2 kg m^2.
+        assert!((w.spin() - 10.0 * 0.5 / 1.2).abs() < 0.05, "{}", w.spin());
+        assert!(!w.telemetry().wheel.in_contact);
+    }
+    let vz = world.physics.bodies[chassis].linvel().z;
+    assert!((vz + 9.81 * 0.5).abs() < 0.05, "{vz} m/s");
+    // The chassis removed.
+    let physics = &mut world.physics;
+    physics.bodies.remove(
+        chassis,
+        &mut physics.islands,
+        &mut physics.colliders,
+        &mut physics.impulse_joints,
+        &mut physics.multibody_joints,
+        true,
+    );
+    for _ in 0..10 {
+        step(&mut world);
+    }
+    assert!(finite(&world));
+}
+
+/// Braked from 3 m/s with 400 N m per wheel on LETE sand, the car stops and
+/// no wheel turns back; parked across a 15 degree side slope it holds.
+#[test]
+fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
+    let model = Model::from(Preset::LeteSand);
+    let dt = 1.0 / 60.0;
+    let (mut world, chassis, vehicle) = car(model, dt, 9.81);
+    let step = |world: &mut SoilWorld| {
+        let plugin = world.plugin.as_mut().unwrap();
+        plugin.step_world(&mut world.physics, &(), &());
+    };
+    for _ in 0..120 {
+        step(&mut world);
+    }
+    world.physics.bodies[chassis].set_linvel(Vector::X * 3.0, true);
+    for w in &mut world
+        .plugin
+        .as_mut()
+        .unwrap()
+        .vehicles
+        .get_mut(vehicle)
+        .unwrap()
+        .wheels
+    {
+        w.set_spin(3.0 / 0.35);
+        w.brake = 400.0;
+    }
+    let pitch = |b: &RigidBody| (b.rotation() * Vector::X).z;
+    let (mut furthest, mut pitch_there) = (f32::MIN, 0.0);
+    for _ in 0..360 {
+        step(&mut world);
+        let b = &world.physics.bodies[chassis];
+        if b.translation().x > furthest {
+            (furthest, pitch_there) = (b.translation().x, pitch(b));
+        }
+        // The brake never turns a wheel backwards.
+        let wheels = &world
+            .plugin
+            .as_ref()
+            .unwrap()
+            .vehicles
+            .get(vehicle)
+            .unwrap()
+            .wheels;
+        assert!(
+            wheels.iter().all(|w| w.spin() >= -1e-3),
+            "a wheel rolls back"
+        );
+    }
+    let body = &world.physics.bodies[chassis];
+    let (v, x) = (body.linvel().x, body.translation().x);
+    // The chassis pitches forward on its springs as it stops and back
+    // after, about its wheels' contact points, which hold: its centre
+    // returns by the pitch's change times its height, within 5 mm.
+    let pitch_back = (pitch(body) - pitch_there).abs() * body.translation().z + 5e-3;
+    assert!(
+        v.abs() < 0.01 && x > furthest - pitch_back && furthest > 0.5,
+        "{v} m/s at {x} m, furthest {furthest} m"
+    );
+
+    let tilt = Rotation::from_axis_angle(Vector::X, 15f32.to_radians());
+    let (world, _) = SoilWorld::on_soil_box(Some(model), dt, tilt);
+    let (mut world, chassis, _) = car_in(world, 9.81);
+    let body = &mut world.physics.bodies[chassis];
+    let pose = *body.position();
+    body.set_position(Pose::from_parts(tilt * pose.translation, tilt), true);
+    for _ in 0..60 {
+        step(&mut world);
+    }
+    let start = world.physics.bodies[chassis].translation();
+    for _ in 0..300 {
+        step(&mut world);
+    }
+    let drift = (world.physics.bodies[chassis].translation() - start).length();
+    assert!(drift < 0.01, "the parked car slid {drift} m in 5 s");
+}

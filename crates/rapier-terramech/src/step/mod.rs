@@ -57,6 +57,7 @@ pub struct Terramech {
     anchor: Option<RigidBodyHandle>,
     saved: Vec<SavedForces>,
     pushes: Vec<raycast::Push>,
+    touches: Vec<Option<raycast::Touch>>,
     timings: StepTimings,
 }
 
@@ -300,6 +301,7 @@ impl Terramech {
             anchor,
             saved,
             pushes,
+            touches,
             settings,
             ..
         } = self;
@@ -347,7 +349,7 @@ impl Terramech {
                 colliders,
                 filter,
             );
-            raycast::pre_step(vehicle, &context, &queries, pushes);
+            raycast::pre_step(vehicle, &context, &queries, touches, pushes);
         }
         raycast::apply(pushes, saved, bodies);
     }

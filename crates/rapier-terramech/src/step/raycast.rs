@@ -24,6 +24,15 @@ const MIN_SUSPENSION_COS: f32 = 0.2;
 /// of the radius: the law's stiffness vanishes at zero sinkage.
 const MIN_LINEARISATION_SINKAGE: f32 = 1e-4;
 
+/// Passes over a vehicle's stopping rows (compaction, lateral), all its
+/// wheels together: projected Gauss-Seidel on the chassis' rigid motion.
+const STOPPING_ROW_PASSES: usize = 4;
+
+/// Projected Gauss-Seidel passes over a wheel's traction and brake rows:
+/// the pair settles to 1e-3 of its impulse in fewer for every wheel and
+/// chassis tried.
+const SPIN_ROW_ITERATIONS: usize = 8;
+
 /// The Newton steps that place a wheel meeting the soil: each at least
 /// halves the distance to the balance (the stiffness estimate is at most
 /// about twice the law's slope).
@@ -38,12 +47,45 @@ struct Ground {
     body: Option<RigidBodyHandle>,
 }
 
+/// A wheel on the ground, between its suspension's solve and its rows.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Touch {
+    frame: ContactFrame,
+    ground_body: Option<RigidBodyHandle>,
+    /// Whether the ground is soil.
+    soil: bool,
+    evaluation: Option<super::evaluate::Evaluation>,
+    /// Traction, compaction, residual torque and lateral bounds.
+    bounds: [f32; 4],
+    /// The normal force \[N\] and what the suspension carries.
+    normal: f32,
+    suspension_force: f32,
+    /// The spin after the drive \[rad/s\].
+    spin: f32,
+    l: f32,
+    sinkage: f32,
+    max_normal: f32,
+}
+
 /// A force on the chassis (and its reaction on the ground's body).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Push {
     pair: ForcePair,
     force: Vector,
     point: Vector,
+    /// The chassis-side stopping rows (compaction along the heading,
+    /// lateral), refined over the vehicle's wheels together: each row's
+    /// direction, its force so far and its bound.
+    stops: [Stop; 2],
+}
+
+/// A row that stops the chassis' motion along `direction` at a contact
+/// point, holding at most `bound` \[N\].
+#[derive(Debug, Clone, Copy)]
+struct Stop {
+    direction: Vector,
+    force: f32,
+    bound: f32,
 }
 
 /// The chassis as the rows see it.
@@ -56,8 +98,6 @@ struct Chassis {
     com: Vector,
     inv_mass: Vector,
     inv_inertia: AngularInertia,
-    /// How many wheels share its mass in the rows.
-    share: f32,
 }
 
 impl Chassis {
@@ -65,15 +105,21 @@ impl Chassis {
         self.linvel + self.angvel.cross(point - self.com)
     }
 
+    /// Adds what `force` at `point` does over a step of `h` to the
+    /// predicted velocities.
+    fn push(&mut self, force: Vector, point: Vector, h: f32) {
+        self.predicted_linvel += self.inv_mass * force * h;
+        self.predicted_angvel += (self.inv_inertia * (point - self.com).cross(force)) * h;
+    }
+
     fn predicted_velocity_at(&self, point: Vector) -> Vector {
         self.predicted_linvel + self.predicted_angvel.cross(point - self.com)
     }
 
-    /// The inverse of the mass a row along `dir` at `point` moves, each of
-    /// the vehicle's wheels taking its share.
+    /// The inverse of the mass a row along `dir` at `point` moves.
     fn inv_mass_along(&self, dir: Vector, point: Vector) -> f32 {
         let arm = (point - self.com).cross(dir);
-        self.share * ((self.inv_mass * dir).dot(dir) + (self.inv_inertia * arm).dot(arm))
+        (self.inv_mass * dir).dot(dir) + (self.inv_inertia * arm).dot(arm)
     }
 }
 
@@ -94,6 +140,7 @@ pub(crate) fn pre_step(
     vehicle: &mut SoilVehicle,
     context: &StepContext<'_>,
     queries: &QueryPipeline<'_>,
+    touches: &mut Vec<Option<Touch>>,
     pushes: &mut Vec<Push>,
 ) {
     let Some(body) = queries.bodies.get(vehicle.chassis) else {
@@ -109,7 +156,7 @@ pub(crate) fn pre_step(
     // end under the user's forces and gravity, which Rapier integrates in
     // the step: so they hold a chassis parked on a slope or pulled.
     let external = body.user_force() + context.gravity_ws * (body.mass() * body.gravity_scale());
-    let chassis = Chassis {
+    let mut chassis = Chassis {
         pose: *body.position(),
         linvel: body.linvel(),
         angvel: body.angvel(),
@@ -119,14 +166,73 @@ pub(crate) fn pre_step(
         com: mprops.world_com,
         inv_mass: mprops.effective_inv_mass,
         inv_inertia: mprops.effective_world_inv_inertia,
-        share: vehicle.wheels.len() as f32,
     };
     if !chassis.pose.translation.is_finite() || !chassis.linvel.is_finite() {
         return;
     }
+    touches.clear();
     for wheel in &mut vehicle.wheels {
-        if let Some(push) = wheel_step(wheel, vehicle.chassis, &chassis, context, queries) {
+        touches.push(suspend(wheel, &chassis, context, queries));
+    }
+    // The rows see the chassis as every wheel's normal force moves it in
+    // the step too (a braked car pitching back on its springs must not
+    // slide its wheels).
+    let (mut force, mut torque) = (Vector::ZERO, Vector::ZERO);
+    for touch in touches.iter().flatten() {
+        let f = touch.frame.normal_ws * touch.normal;
+        force += f;
+        torque += (touch.frame.point_ws - chassis.com).cross(f);
+    }
+    chassis.predicted_linvel += chassis.inv_mass * force * h;
+    chassis.predicted_angvel += (chassis.inv_inertia * torque) * h;
+    // Wheel after wheel, each row sees what the rows before it did to the
+    // chassis (Gauss-Seidel), and the stopping rows are refined over all
+    // the wheels together: a parked car's rows share its weight on a slope
+    // as the wheels' capacities allow, where one pass left it creeping.
+    let first = pushes.len();
+    for (wheel, touch) in vehicle.wheels.iter_mut().zip(touches.iter()) {
+        if let Some(touch) = touch {
+            let push = roll(
+                wheel,
+                touch,
+                vehicle.chassis,
+                &chassis,
+                context,
+                queries.bodies,
+            );
+            chassis.push(
+                push.force - touch.frame.normal_ws * touch.normal,
+                push.point,
+                h,
+            );
             pushes.push(push);
+        }
+    }
+    for _ in 1..STOPPING_ROW_PASSES {
+        for push in &mut pushes[first..] {
+            for stop in &mut push.stops {
+                let u = chassis
+                    .predicted_velocity_at(push.point)
+                    .dot(stop.direction);
+                let inv = chassis.inv_mass_along(stop.direction, push.point);
+                let total = (stop.force + stopping(u, inv, h, f32::INFINITY))
+                    .clamp(-stop.bound, stop.bound);
+                let change = stop.direction * (total - stop.force);
+                stop.force = total;
+                push.force += change;
+                chassis.push(change, push.point, h);
+            }
+        }
+    }
+    let mut refined = pushes[first..].iter();
+    for (wheel, touch) in vehicle.wheels.iter_mut().zip(touches.iter()) {
+        if touch.is_some()
+            && let Some(push) = refined.next()
+        {
+            let c = &mut wheel.telemetry.wheel.components;
+            // Compaction is reported against the heading.
+            c[ReactionComponent::Compaction as usize].applied = -push.stops[0].force;
+            c[ReactionComponent::Lateral as usize].applied = push.stops[1].force;
         }
     }
 }
@@ -185,14 +291,15 @@ fn ground_at(
     })
 }
 
-/// One wheel's step; the force it puts on the chassis, if it touches.
-fn wheel_step(
+/// One wheel's ground and suspension: where it touches and what its
+/// suspension carries there; None (its state written) when it touches
+/// nothing.
+fn suspend(
     wheel: &mut RaycastWheel,
-    chassis_handle: RigidBodyHandle,
     chassis: &Chassis,
     context: &StepContext<'_>,
     queries: &QueryPipeline<'_>,
-) -> Option<Push> {
+) -> Option<Touch> {
     let h = context.dt;
     let s = wheel.suspension;
     let rotation = chassis.pose.rotation;
@@ -211,17 +318,14 @@ fn wheel_step(
     let l_free = ((s.stiffness * s.rest_length + s.damping * l_prev / h)
         / (s.stiffness + s.damping / h))
         .clamp(l_min, l_max);
-    // The model sees the step-start state, as a body wheel's does; drive
-    // and brake act first in the rows (the brake slows the spin and never
-    // reverses it).
+    // The model sees the step-start state, as a body wheel's does; the
+    // drive acts first in the rows, the brake after the traction (a
+    // stopping row bounded by the brake torque, which slows the spin and
+    // never reverses it).
     let spin_start = wheel.spin;
-    let mut spin = spin_start + h * wheel.engine_torque / inertia;
-    let braked = h * wheel.brake.max(0.0) / inertia;
-    spin = if spin > 0.0 {
-        (spin - braked).max(0.0)
-    } else {
-        (spin + braked).min(0.0)
-    };
+    let spin = spin_start + h * wheel.engine_torque / inertia;
+    let brake =
+        |spin: f32| spin + h * stopping(spin, 1.0 / inertia, h, wheel.brake.max(0.0)) / inertia;
     let airborne = |wheel: &mut RaycastWheel, spin: f32| {
         // A non-finite control (a NaN torque) stops the wheel, never the
         // world.
@@ -253,20 +357,19 @@ fn wheel_step(
         )
     });
     let Some(ground) = ground else {
-        return airborne(wheel, spin);
+        return airborne(wheel, brake(spin));
     };
     let frame = ground.frame;
     let cos = (-direction_ws.dot(frame.normal_ws)).max(MIN_SUSPENSION_COS);
     let l_query = (ground.centre_ws - top_ws).dot(direction_ws);
     let l_touch = l_query - frame.sinkage / cos;
     if l_free <= l_touch {
-        return airborne(wheel, spin);
+        return airborne(wheel, brake(spin));
     }
     let ground_body = ground.body.and_then(|b| queries.bodies.get(b));
     let ground_velocity = |p: Vector| ground_body.map_or(Vector::ZERO, |b| b.velocity_at_point(p));
     let relative = |p: Vector| chassis.velocity_at(p) - ground_velocity(p);
     let v_point = relative(frame.point_ws);
-    let v_rows = chassis.predicted_velocity_at(frame.point_ws) - ground_velocity(frame.point_ws);
     let v_centre = relative(top_ws + direction_ws * l_prev);
     let u_centre = v_centre.dot(frame.forward_ws);
     let kinematics = Kinematics {
@@ -377,6 +480,56 @@ fn wheel_step(
             [friction, 0.0, 0.0, friction]
         }
     };
+    if !normal.is_finite() || !spin.is_finite() || !l.is_finite() {
+        return airborne(wheel, 0.0);
+    }
+    Some(Touch {
+        frame,
+        ground_body: ground.body,
+        soil: ground.model.is_some(),
+        evaluation,
+        bounds,
+        normal,
+        suspension_force,
+        spin,
+        l,
+        sinkage: ((l - l_touch) * cos).clamp(0.0, r),
+        max_normal: s.max_force / cos,
+    })
+}
+
+/// One wheel's rows, on the chassis as it would move under every wheel's
+/// normal force, the user's forces and gravity; the force it puts on the
+/// chassis.
+fn roll(
+    wheel: &mut RaycastWheel,
+    touch: &Touch,
+    chassis_handle: RigidBodyHandle,
+    chassis: &Chassis,
+    context: &StepContext<'_>,
+    bodies: &RigidBodySet,
+) -> Push {
+    let h = context.dt;
+    let floor = context.settings.slip_speed_floor;
+    let r = wheel.geometry.radius() as f32;
+    let inertia = wheel.inertia;
+    let Touch {
+        frame,
+        ground_body,
+        soil,
+        evaluation,
+        bounds,
+        normal,
+        suspension_force,
+        mut spin,
+        l,
+        sinkage,
+        max_normal,
+    } = *touch;
+    let ground_velocity = ground_body
+        .and_then(|b| bodies.get(b))
+        .map_or(Vector::ZERO, |b| b.velocity_at_point(frame.point_ws));
+    let v_rows = chassis.predicted_velocity_at(frame.point_ws) - ground_velocity;
     let [
         traction_bound,
         compaction_bound,
@@ -387,9 +540,19 @@ fn wheel_step(
     let u_forward = v_rows.dot(frame.forward_ws);
     let inv_forward = chassis.inv_mass_along(frame.forward_ws, frame.point_ws);
     let wheel_inv = r * r / inertia;
-    let traction = ((r * spin - u_forward) / (h * (inv_forward + wheel_inv)))
-        .clamp(-traction_bound, traction_bound);
-    spin -= h * traction * r / inertia;
+    // The traction and the brake act on the same spin: solved together
+    // (projected Gauss-Seidel on the two rows), a braked wheel holds the
+    // chassis as a locked one, where one pass would let the traction spin
+    // the wheel back and the brake stop it after the chassis had slid.
+    let (mut traction, mut braking) = (0.0, 0.0);
+    for _ in 0..SPIN_ROW_ITERATIONS {
+        let braked = spin + h * braking / inertia;
+        traction = ((r * braked - u_forward) / (h * (inv_forward + wheel_inv)))
+            .clamp(-traction_bound, traction_bound);
+        let driven = spin - h * traction * r / inertia;
+        braking = stopping(driven, 1.0 / inertia, h, wheel.brake.max(0.0));
+    }
+    spin += h * (braking - traction * r) / inertia;
     // The residual torque on the spin; a braked wheel's (T_rr against its
     // spin) turns it with its spin, as the body wheels' fixed row does.
     let torque = if residual_torque * spin < 0.0 && (r * spin).abs() > floor {
@@ -406,13 +569,14 @@ fn wheel_step(
     let force = frame.normal_ws * normal
         + frame.forward_ws * (traction + compaction)
         + frame.lateral_ws * lateral;
-    if !force.is_finite() || !spin.is_finite() || !l.is_finite() {
-        return airborne(wheel, 0.0);
-    }
-    let sinkage = ((l - l_touch) * cos).clamp(0.0, r);
+    let (force, spin) = if force.is_finite() && spin.is_finite() {
+        (force, spin)
+    } else {
+        (Vector::ZERO, 0.0)
+    };
     wheel.spin = spin;
     wheel.suspension_length = l;
-    wheel.sinkage = ground.model.map(|_| sinkage);
+    wheel.sinkage = soil.then_some(sinkage);
     let component = |desired: f32, bound: f32, applied: f32| ComponentTelemetry {
         desired,
         lower: -bound.abs(),
@@ -427,7 +591,7 @@ fn wheel_step(
     let mut components = [ComponentTelemetry::default(); 5];
     components[ReactionComponent::Normal as usize] = ComponentTelemetry {
         lower: 0.0,
-        upper: s.max_force / cos,
+        upper: max_normal,
         ..component(want(|d| d.normal.max(0.0), normal), normal, normal)
     };
     components[ReactionComponent::Traction as usize] =
@@ -444,7 +608,7 @@ fn wheel_step(
     wheel.telemetry = RaycastWheelTelemetry {
         wheel: WheelTelemetry {
             in_contact: true,
-            soil: ground.model.map(|_| frame.soil),
+            soil: soil.then_some(frame.soil),
             sinkage,
             slip: evaluation.map_or(0.0, |e| e.slip.ratio as f32),
             slip_angle: evaluation.map_or(0.0, |e| e.slip_angle),
@@ -454,19 +618,31 @@ fn wheel_step(
             mobility_number: evaluation.and_then(|e| e.soil.mobility_number.map(|b| b as f32)),
             // The suspension held at the axle's depth carries more than
             // the soil's law there.
-            clamped: evaluation.is_some() && sinkage >= r,
+            clamped: soil && sinkage >= r,
             components,
         },
         suspension_length: l,
         suspension_force,
         spin,
     };
-    Some(Push {
+    Push {
         pair: ForcePair {
             wheel_body: chassis_handle,
-            terrain_body: ground.body.unwrap_or(RigidBodyHandle::invalid()),
+            terrain_body: ground_body.unwrap_or(RigidBodyHandle::invalid()),
         },
         force,
         point: frame.point_ws,
-    })
+        stops: [
+            Stop {
+                direction: frame.forward_ws,
+                force: compaction,
+                bound: compaction_bound,
+            },
+            Stop {
+                direction: frame.lateral_ws,
+                force: lateral,
+                bound: lateral_bound,
+            },
+        ],
+    }
 }
