@@ -123,9 +123,9 @@ impl Chassis {
     }
 }
 
-/// The impulse-free force that brings a velocity `u` to rest over `h`
-/// through an inverse mass `inv_mass`, held to +-`bound`: a row that can
-/// stop the motion it acts on and never reverse it.
+/// The force that brings a velocity `u` to rest over `h` through an
+/// inverse mass `inv_mass`, held to +-`bound`: a row that can stop the
+/// motion it acts on and never reverse it.
 fn stopping(u: f32, inv_mass: f32, h: f32, bound: f32) -> f32 {
     if inv_mass > 0.0 && h > 0.0 {
         (-u / (h * inv_mass)).clamp(-bound, bound)
@@ -177,14 +177,13 @@ pub(crate) fn pre_step(
     // The rows see the chassis as every wheel's normal force moves it in
     // the step too (a braked car pitching back on its springs must not
     // slide its wheels).
-    let (mut force, mut torque) = (Vector::ZERO, Vector::ZERO);
     for touch in touches.iter().flatten() {
-        let f = touch.frame.normal_ws * touch.normal;
-        force += f;
-        torque += (touch.frame.point_ws - chassis.com).cross(f);
+        chassis.push(
+            touch.frame.normal_ws * touch.normal,
+            touch.frame.point_ws,
+            h,
+        );
     }
-    chassis.predicted_linvel += chassis.inv_mass * force * h;
-    chassis.predicted_angvel += (chassis.inv_inertia * torque) * h;
     // Wheel after wheel, each row sees what the rows before it did to the
     // chassis (Gauss-Seidel), and the stopping rows are refined over all
     // the wheels together: a parked car's rows share its weight on a slope
