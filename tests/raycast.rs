@@ -264,10 +264,6 @@ fn on_rigid_ground_a_raycast_car_rests_on_its_springs_and_drives() {
             .friction(0.8),
     );
     let (mut world, chassis, vehicle) = car_in(world, 9.81);
-    let step = |world: &mut SoilWorld| {
-        let plugin = world.plugin.as_mut().unwrap();
-        plugin.step_world(&mut world.physics, &(), &());
-    };
     for _ in 0..480 {
         step(&mut world);
     }
@@ -417,10 +413,6 @@ fn a_raycast_car_survives_nan_controls_flips_flight_and_removal() {
             .iter()
             .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())
     };
-    let step = |world: &mut SoilWorld| {
-        let plugin = world.plugin.as_mut().unwrap();
-        plugin.step_world(&mut world.physics, &(), &());
-    };
     // A NaN torque on one wheel.
     let (mut world, _, vehicle) = car(model, 1.0 / 60.0, 9.81);
     world
@@ -436,14 +428,7 @@ fn a_raycast_car_survives_nan_controls_flips_flight_and_removal() {
         step(&mut world);
     }
     assert!(finite(&world));
-    let wheels = &world
-        .plugin
-        .as_ref()
-        .unwrap()
-        .vehicles
-        .get(vehicle)
-        .unwrap()
-        .wheels;
+    let wheels = wheels_of(&world, vehicle);
     assert!(wheels.iter().all(|w| w.spin().is_finite()));
     // Upside down, dropped from 1 m.
     let (mut world, chassis, _) = car(model, 1.0 / 60.0, 9.81);
@@ -476,14 +461,7 @@ fn a_raycast_car_survives_nan_controls_flips_flight_and_removal() {
     for _ in 0..30 {
         step(&mut world);
     }
-    let wheels = &world
-        .plugin
-        .as_ref()
-        .unwrap()
-        .vehicles
-        .get(vehicle)
-        .unwrap()
-        .wheels;
+    let wheels = wheels_of(&world, vehicle);
     for w in wheels {
         // 0.5 s of 10 N m on 1.2 kg m^2.
         assert!((w.spin() - 10.0 * 0.5 / 1.2).abs() < 0.05, "{}", w.spin());
@@ -514,10 +492,6 @@ fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
     let model = Model::from(Preset::LeteSand);
     let dt = 1.0 / 60.0;
     let (mut world, chassis, vehicle) = car(model, dt, 9.81);
-    let step = |world: &mut SoilWorld| {
-        let plugin = world.plugin.as_mut().unwrap();
-        plugin.step_world(&mut world.physics, &(), &());
-    };
     for _ in 0..120 {
         step(&mut world);
     }
@@ -543,14 +517,7 @@ fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
             (furthest, pitch_there) = (b.translation().x, pitch(b));
         }
         // The brake never turns a wheel backwards.
-        let wheels = &world
-            .plugin
-            .as_ref()
-            .unwrap()
-            .vehicles
-            .get(vehicle)
-            .unwrap()
-            .wheels;
+        let wheels = wheels_of(&world, vehicle);
         assert!(
             wheels.iter().all(|w| w.spin() >= -1e-3),
             "a wheel rolls back"
@@ -582,4 +549,22 @@ fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
     }
     let drift = (world.physics.bodies[chassis].translation() - start).length();
     assert!(drift < 0.01, "the parked car slid {drift} m in 5 s");
+}
+
+/// One step of `world` through its plugin.
+fn step(world: &mut SoilWorld) {
+    let plugin = world.plugin.as_mut().unwrap();
+    plugin.step_world(&mut world.physics, &(), &());
+}
+
+/// The wheels of `vehicle` in `world`.
+fn wheels_of(world: &SoilWorld, vehicle: SoilVehicleHandle) -> &[rapier_terramech::RaycastWheel] {
+    &world
+        .plugin
+        .as_ref()
+        .unwrap()
+        .vehicles
+        .get(vehicle)
+        .unwrap()
+        .wheels
 }
