@@ -12,7 +12,7 @@ use clap::{Parser, ValueEnum};
 use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy, TerramechSettings};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
-use testbed::rover::{Rover, RoverSpec};
+use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec};
 use testbed::terrain::Heightmap;
 use testbed::terrain::{SoilRegion, assets_dir};
 use testbed::world::SoilWorld;
@@ -78,6 +78,19 @@ struct Args {
     /// bounds).
     #[arg(long)]
     regularized: bool,
+    /// The rovers: the demo's, with wheel bodies (against the same rovers
+    /// on rigid contacts), or its ray-cast twin (against Rapier's
+    /// `DynamicRayCastVehicleController` twin on the rigid terrain).
+    #[arg(long, value_enum, default_value = "body")]
+    vehicle: VehicleArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum VehicleArg {
+    /// Wheel bodies on revolute joints.
+    Body,
+    /// Ray-cast wheels.
+    Raycast,
 }
 
 fn main() -> ExitCode {
@@ -117,91 +130,150 @@ fn main() -> ExitCode {
         Regularization::default()
     };
     eprintln!("{PROGRAM}: soil stepping {stepping:?}, {regularization:?}; one thread");
-    println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio");
+    let soil = SoilSetup {
+        models: &soils,
+        stepping,
+        regularization,
+    };
+    match args.vehicle {
+        VehicleArg::Body => println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio"),
+        VehicleArg::Raycast => {
+            println!("rovers,steps,us_per_step_rapier_raycast,us_per_step_soil_raycast,ratio")
+        }
+    }
     for &count in &args.rovers {
-        let mut rigid = Fleet::new(&heightmap, count, None);
-        let mut soil = Fleet::new(&heightmap, count, Some((&soils, stepping, regularization)));
+        let poses = starting_poses(&heightmap, count);
+        let (mut reference, mut soil): (Box<dyn Fleet>, Box<dyn Fleet>) = match args.vehicle {
+            VehicleArg::Body => (
+                Box::new(BodyFleet::new(&heightmap, &poses, None)),
+                Box::new(BodyFleet::new(&heightmap, &poses, Some(&soil))),
+            ),
+            VehicleArg::Raycast => (
+                Box::new(RapierRaycastFleet::new(&heightmap, &poses)),
+                Box::new(SoilRaycastFleet::new(&heightmap, &poses, &soil)),
+            ),
+        };
         for _ in 0..args.warmup {
-            rigid.step();
+            reference.step();
             soil.step();
         }
-        let (mut t_rigid, mut t_soil, mut t_plugin) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut t_reference, mut t_soil, mut t_plugin) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..args.repeats {
-            t_rigid.push(rigid.time(args.steps).0);
-            let (total, plugin) = soil.time(args.steps);
+            t_reference.push(time(reference.as_mut(), args.steps).0);
+            let (total, plugin) = time(soil.as_mut(), args.steps);
             t_soil.push(total);
             t_plugin.push(plugin);
         }
-        for fleet in [&rigid, &soil] {
-            if !fleet.finite() {
+        for fleet in [&reference, &soil] {
+            if !finite(fleet.world()) {
                 return fail(
                     PROGRAM,
                     format!("{count} rovers: a body left the finite range"),
                 );
             }
         }
-        let (r, s) = (median(&mut t_rigid), median(&mut t_soil));
-        println!("{count},{},{r:.1},{s:.1},{:.3}", args.steps, s / r);
+        let (r, s) = (median(&mut t_reference), median(&mut t_soil));
+        println!("{count},{},{r:.2},{s:.2},{:.3}", args.steps, s / r);
         eprintln!(
-            "{PROGRAM}: {count} rovers: plugin pre+post step {:.3} us per wheel, Rapier {:.1} us per rover",
+            "{PROGRAM}: {count} rovers: plugin pre+post step {:.3} us per wheel, Rapier {:.1} us per rover; reference {}, soil {}",
             median(&mut t_plugin) / (4 * count) as f64,
             (s - median(&mut t_plugin)) / count as f64,
+            reference.progress(),
+            soil.progress(),
         );
     }
     ExitCode::SUCCESS
 }
 
-/// A world of rovers on the terrain.
-struct Fleet {
+/// The soil side's models (firm, loose) and plugin settings.
+struct SoilSetup<'a> {
+    models: &'a [Model],
+    stepping: SteppingStrategy,
+    regularization: Regularization,
+}
+
+/// `count` rovers' poses on the flat ground inside the rim, in columns of
+/// [`LANES`] lanes, each just above the highest ground under its wheels.
+fn starting_poses(heightmap: &Heightmap, count: usize) -> Vec<Pose> {
+    let spec = RoverSpec::default();
+    (0..count)
+        .map(|k| {
+            let x = FIRST_COLUMN_X + (k / LANES) as f32 * COLUMN_SPACING;
+            // Lanes alternate between the firm half (y > 0) and the loose
+            // one, outwards from the soils' boundary at y = 0, so that a
+            // lone rover starts on the firm ground as the demo's does and a
+            // fleet splits evenly between the soils.
+            let lane = k % LANES;
+            let side = if lane.is_multiple_of(2) { 1.0 } else { -1.0 };
+            let y = side * (0.5 + (lane / 2) as f32) * LANE_SPACING;
+            let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+            let ground = [(0.0, 0.0), (hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
+                .into_iter()
+                .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
+                .fold(f32::MIN, f32::max);
+            Pose::from_translation(Vector::new(x, y, ground + 0.02))
+        })
+        .collect()
+}
+
+/// A world of rovers on the terrain, driven at full throttle.
+trait Fleet {
+    /// One 60 Hz step: the drive, then the world's step.
+    fn step(&mut self);
+    fn world(&self) -> &SoilWorld;
+    /// How far the rovers have come, for the log.
+    fn progress(&self) -> String {
+        let world = self.world();
+        let (sum, n) = world
+            .physics
+            .bodies
+            .iter()
+            .filter(|(_, b)| b.mass() > 100.0)
+            .fold((0.0, 0), |(s, n), (_, b)| (s + b.linvel().x, n + 1));
+        format!("mean chassis speed {:.2} m/s", sum / n.max(1) as f32)
+    }
+}
+
+/// A world with the terrain: soil of `soil`'s models through the plugin at
+/// its settings, or rigid without.
+fn terrain_world(heightmap: &Heightmap, soil: Option<&SoilSetup<'_>>) -> SoilWorld {
+    let mut world = SoilWorld::new(1.0 / 60.0, soil.is_some());
+    let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
+    if let (Some(plugin), Some(soil)) = (world.plugin.as_mut(), soil) {
+        plugin
+            .set_settings(TerramechSettings {
+                stepping: soil.stepping,
+                ..plugin.settings()
+            })
+            .expect("the benchmark's strategies are valid");
+        for (collider, model) in terrain.into_iter().zip(soil.models) {
+            plugin.soils.insert(collider, *model);
+        }
+    }
+    world
+}
+
+/// The demo's rovers, on soil or rigid wheel contacts.
+struct BodyFleet {
     world: SoilWorld,
     rovers: Vec<Rover>,
 }
 
-impl Fleet {
-    /// `count` rovers on `heightmap`, with soil wheels when `soil` gives the
-    /// firm and loose models and the stepping.
-    fn new(
-        heightmap: &Heightmap,
-        count: usize,
-        soil: Option<(&[Model], SteppingStrategy, Regularization)>,
-    ) -> Self {
-        let regularization = soil.map_or(Regularization::default(), |s| s.2);
-        let mut world = SoilWorld::new(1.0 / 60.0, soil.is_some());
-        let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
-        if let (Some(plugin), Some((models, stepping, _))) = (world.plugin.as_mut(), soil) {
-            plugin
-                .set_settings(TerramechSettings {
-                    stepping,
-                    ..plugin.settings()
-                })
-                .expect("the benchmark's strategies are valid");
-            for (collider, model) in terrain.into_iter().zip(models) {
-                plugin.soils.insert(collider, *model);
-            }
-        }
-        let spec = RoverSpec::default();
-        let rovers = (0..count)
-            .map(|k| {
-                let x = FIRST_COLUMN_X + (k / LANES) as f32 * COLUMN_SPACING;
-                // Lanes alternate between the firm half (y > 0) and the
-                // loose one, outwards from the soils' boundary at y = 0, so
-                // that a lone rover starts on the firm ground as the demo's
-                // does and a fleet splits evenly between the soils.
-                let lane = k % LANES;
-                let side = if lane.is_multiple_of(2) { 1.0 } else { -1.0 };
-                let y = side * (0.5 + (lane / 2) as f32) * LANE_SPACING;
-                let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
-                let ground = [(0.0, 0.0), (hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
-                    .into_iter()
-                    .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
-                    .fold(f32::MIN, f32::max);
-                let pose = Pose::from_translation(Vector::new(x, y, ground + 0.02));
+impl BodyFleet {
+    fn new(heightmap: &Heightmap, poses: &[Pose], soil: Option<&SoilSetup<'_>>) -> Self {
+        let regularization = soil.map_or(Regularization::default(), |s| s.regularization);
+        let mut world = terrain_world(heightmap, soil);
+        let rovers = poses
+            .iter()
+            .map(|&pose| {
                 Rover::spawn_in(&mut world, pose, ApplicationMode::Implicit, regularization)
             })
             .collect();
         Self { world, rovers }
     }
+}
 
+impl Fleet for BodyFleet {
     fn step(&mut self) {
         for rover in &self.rovers {
             // The demo's motors hold the rigid rovers to a rover's pace; a
@@ -213,28 +285,115 @@ impl Fleet {
         self.world.step();
     }
 
-    /// Microseconds per step over `steps` steps, in all and in the
-    /// plugin's pre- and post-steps.
-    fn time(&mut self, steps: usize) -> (f64, f64) {
-        let mut plugin = 0.0;
-        let start = Instant::now();
-        for _ in 0..steps {
-            self.step();
-            if let Some(t) = self.world.plugin.as_ref().map(|p| p.timings()) {
-                plugin += (t.pre_step + t.post_step).as_secs_f64();
-            }
+    fn world(&self) -> &SoilWorld {
+        &self.world
+    }
+}
+
+/// Rapier's `DynamicRayCastVehicleController` twins on the rigid terrain.
+struct RapierRaycastFleet {
+    world: SoilWorld,
+    rovers: Vec<RapierRaycastRover>,
+}
+
+impl RapierRaycastFleet {
+    fn new(heightmap: &Heightmap, poses: &[Pose]) -> Self {
+        let mut world = terrain_world(heightmap, None);
+        let physics = &mut world.physics;
+        let rovers = poses
+            .iter()
+            .map(|&pose| {
+                RapierRaycastRover::spawn(
+                    &RoverSpec::default(),
+                    &RaycastTuning::CAR,
+                    pose,
+                    &mut physics.bodies,
+                    &mut physics.colliders,
+                )
+            })
+            .collect();
+        Self { world, rovers }
+    }
+}
+
+impl Fleet for RapierRaycastFleet {
+    fn step(&mut self) {
+        for rover in &mut self.rovers {
+            rover.drive(1.0);
+            rover.update(&mut self.world.physics);
         }
-        let per_step = 1e6 / steps as f64;
-        (start.elapsed().as_secs_f64() * per_step, plugin * per_step)
+        self.world.step();
     }
 
-    fn finite(&self) -> bool {
-        self.world
-            .physics
-            .bodies
-            .iter()
-            .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())
+    fn world(&self) -> &SoilWorld {
+        &self.world
     }
+}
+
+/// The plugin's ray-cast twins on the soil terrain.
+struct SoilRaycastFleet {
+    world: SoilWorld,
+    rovers: Vec<RaycastRover>,
+}
+
+impl SoilRaycastFleet {
+    fn new(heightmap: &Heightmap, poses: &[Pose], soil: &SoilSetup<'_>) -> Self {
+        let mut world = terrain_world(heightmap, Some(soil));
+        let SoilWorld { physics, plugin } = &mut world;
+        let plugin = plugin.as_mut().expect("a soil world has the plugin");
+        let rovers = poses
+            .iter()
+            .map(|&pose| {
+                RaycastRover::spawn(
+                    &RoverSpec::default(),
+                    &RaycastTuning::CAR,
+                    pose,
+                    &mut physics.bodies,
+                    &mut physics.colliders,
+                    plugin,
+                )
+            })
+            .collect();
+        Self { world, rovers }
+    }
+}
+
+impl Fleet for SoilRaycastFleet {
+    fn step(&mut self) {
+        if let Some(plugin) = self.world.plugin.as_mut() {
+            for rover in &self.rovers {
+                rover.drive(plugin, 1.0);
+            }
+        }
+        self.world.step();
+    }
+
+    fn world(&self) -> &SoilWorld {
+        &self.world
+    }
+}
+
+/// Microseconds per step over `steps` steps, in all and in the plugin's
+/// pre- and post-steps.
+fn time(fleet: &mut dyn Fleet, steps: usize) -> (f64, f64) {
+    let mut plugin = 0.0;
+    let start = Instant::now();
+    for _ in 0..steps {
+        fleet.step();
+        if let Some(t) = fleet.world().plugin.as_ref().map(|p| p.timings()) {
+            plugin += (t.pre_step + t.post_step).as_secs_f64();
+        }
+    }
+    let per_step = 1e6 / steps as f64;
+    (start.elapsed().as_secs_f64() * per_step, plugin * per_step)
+}
+
+fn finite(world: &SoilWorld) -> bool {
+    world
+        .physics
+        .bodies
+        .iter()
+        .all(|(_, b)| b.translation().is_finite() && b.linvel().is_finite())
 }
 
 fn median(values: &mut [f64]) -> f64 {

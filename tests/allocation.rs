@@ -1,6 +1,6 @@
 //! Once the world is warm, the plugin's pre- and post-steps allocate
-//! nothing: counted by a global allocator around those calls only (Rapier's
-//! own step is not counted).
+//! nothing, for body wheels and ray-cast vehicles: counted by a global
+//! allocator around those calls only (Rapier's own step is not counted).
 //!
 //! Rapier hands its list of modified bodies to each step and starts a new,
 //! empty one, so the first body written after a step regrows that list,
@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rapier_terramech::{ApplicationMode, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Decomposition, Model, Preset};
-use testbed::rover::Rover;
+use testbed::rover::{RaycastRover, RaycastTuning, Rover, RoverSpec};
 use testbed::world::SoilWorld;
 
 struct Counting;
@@ -97,6 +97,24 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
             rovers.push(Rover::spawn_in(&mut world, pose, mode, regularization));
         }
     }
+    // And the rover's ray-cast twin on both soils and on a rigid box.
+    world.physics.colliders.insert(
+        ColliderBuilder::cuboid(100.0, 10.0, 1.0).translation(Vector::new(0.0, 30.0, -1.0)),
+    );
+    let twins: Vec<RaycastRover> = [10.0, -10.0, 30.0]
+        .into_iter()
+        .map(|y| {
+            let SoilWorld { physics, plugin } = &mut world;
+            RaycastRover::spawn(
+                &RoverSpec::default(),
+                &RaycastTuning::TWIN,
+                Pose::from_translation(Vector::new(-10.0, y, 0.0)),
+                &mut physics.bodies,
+                &mut physics.colliders,
+                plugin.as_mut().unwrap(),
+            )
+        })
+        .collect();
     let handles: Vec<_> = world.physics.bodies.iter().map(|(h, _)| h).collect();
     let touch = |bodies: &mut RigidBodySet| {
         for &h in &handles {
@@ -112,6 +130,16 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
         }
         let SoilWorld { physics, plugin } = &mut world;
         let plugin = plugin.as_mut().unwrap();
+        for twin in &twins {
+            let wheels = &mut plugin.vehicles.get_mut(twin.vehicle).unwrap().wheels;
+            for wheel in wheels {
+                (wheel.engine_torque, wheel.brake) = if step < 150 {
+                    (120.0, 0.0)
+                } else {
+                    (0.0, 60.0)
+                };
+            }
+        }
         let params = physics.integration_parameters;
         ALLOCATIONS.store(0, Ordering::Relaxed);
         touch(&mut physics.bodies);
@@ -135,9 +163,18 @@ fn pre_and_post_steps_allocate_nothing_once_warm() {
             .iter()
             .filter(|(_, w)| w.telemetry().in_contact)
             .count();
-        most_in_contact = most_in_contact.max(in_contact);
+        let twins_in_contact = twins
+            .iter()
+            .flat_map(|t| &plugin.vehicles.get(t.vehicle).unwrap().wheels)
+            .filter(|w| w.telemetry().wheel.in_contact)
+            .count();
+        most_in_contact = most_in_contact.max(in_contact + twins_in_contact);
     }
-    assert_eq!(most_in_contact, 24, "every wheel should have been on soil");
+    assert_eq!(
+        most_in_contact,
+        24 + 12,
+        "every wheel should have been on the ground"
+    );
     let warm = &allocations[60..];
     assert!(
         warm.iter().all(|&n| n == 0),

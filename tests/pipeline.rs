@@ -62,25 +62,45 @@ fn rigid_contact(rig: &Rig) -> bool {
         .is_some_and(|pair| pair.has_any_active_contact())
 }
 
+/// Unregisters the rig's wheel.
+fn unregister(rig: &mut Rig) {
+    let w = &mut rig.world;
+    let plugin = w.plugin.as_mut().unwrap();
+    plugin
+        .wheels
+        .remove(
+            rig.wheel,
+            &w.physics.colliders,
+            &mut w.physics.bodies,
+            &mut w.physics.impulse_joints,
+        )
+        .unwrap();
+}
+
 #[test]
 fn an_unregistered_wheel_contacts_the_ground_rigidly_again() {
     let mut rig = sunk_rig();
     assert!(!rigid_contact(&rig));
     assert_eq!(rig.world.physics.impulse_joints.len(), 2);
-    let w = &mut rig.world;
-    let plugin = w.plugin.as_mut().unwrap();
-    plugin
-        .wheels
-        .remove(rig.wheel, &mut w.physics.impulse_joints)
-        .unwrap();
+    unregister(&mut rig);
     assert_eq!(rig.world.physics.impulse_joints.len(), 0);
-    for _ in 0..30 {
+    // The same wheel never registered, driven the same way on the same
+    // box: where Rapier's rigid contact alone holds it.
+    let mut plain = Rig::new(wong_reece(), |w| w, 1.0 / 60.0, RADIUS);
+    unregister(&mut plain);
+    plain.torque = rig.torque;
+    for _ in 0..60 {
         rig.step();
+        plain.step();
     }
-    // The rigid box pushes the wheel out: it rests on the surface z = 0.
+    // The rigid box pushes the sunk wheel out to where it holds the
+    // plain one.
     assert!(rigid_contact(&rig));
-    let height = rig.height();
-    assert!((height - RADIUS).abs() < 0.005, "centre at {height}");
+    let (height, expected) = (rig.height(), plain.height());
+    assert!(
+        (height - expected).abs() < 1e-3,
+        "centre at {height} m, Rapier alone holds it at {expected} m"
+    );
 }
 
 #[test]

@@ -318,7 +318,7 @@ fn driven_on_sand_a_raycast_car_drives_off() {
 /// slower, within 0.6% of each other.)
 #[test]
 fn the_rover_and_its_raycast_twin_reach_the_same_steady_state() {
-    use testbed::rover::{RaycastRover, Rover, RoverSpec, motor};
+    use testbed::rover::{RaycastRover, RaycastTuning, Rover, RoverSpec, motor};
     let spec = RoverSpec::default();
     let dt = 1.0 / 60.0;
     let load = f64::from((spec.chassis_mass + 4.0 * spec.wheel_mass) / 4.0 * G);
@@ -374,6 +374,7 @@ fn the_rover_and_its_raycast_twin_reach_the_same_steady_state() {
             let plugin = world.plugin.as_mut().unwrap();
             RaycastRover::spawn(
                 &spec,
+                &RaycastTuning::TWIN,
                 Pose::IDENTITY,
                 &mut physics.bodies,
                 &mut physics.colliders,
@@ -548,7 +549,7 @@ fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
         step(&mut world);
     }
     let drift = (world.physics.bodies[chassis].translation() - start).length();
-    assert!(drift < 0.01, "the parked car slid {drift} m in 5 s");
+    assert!(drift < 2e-3, "the parked car slid {drift} m in 5 s");
 }
 
 /// One step of `world` through its plugin.

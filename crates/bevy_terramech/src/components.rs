@@ -3,7 +3,8 @@
 use bevy::prelude::*;
 use bevy_rapier3d::rapier::prelude::{ColliderHandle, ColliderSet};
 use rapier_terramech::{
-    ApplicationMode, Regularization, TerramechError, WheelBuilder, WheelTelemetry,
+    ApplicationMode, RaycastWheelBuilder, RaycastWheelTelemetry, Regularization, TerramechError,
+    WheelBuilder, WheelTelemetry,
 };
 use terramech::{Decomposition, Grousers, Model, Preset};
 
@@ -214,3 +215,49 @@ impl SoilWheel {
 /// A wheel's telemetry after the last physics step.
 #[derive(Component, Debug, Clone, Copy, Default, PartialEq)]
 pub struct SoilWheelTelemetry(pub WheelTelemetry);
+
+/// Makes a chassis entity (a dynamic rigid body) a ray-cast vehicle: its
+/// wheels are not bodies but the Rapier layer's ray-cast wheels
+/// ([`rapier_terramech::vehicle`]), each with its own spin and suspension,
+/// described in the chassis' frame. On soil colliders they sink and meet
+/// the soil's reaction; on any other collider they are rigid wheels with
+/// its friction, so this is also a plain ray-cast car. Changing the
+/// component rebuilds the vehicle (its wheels' state starts again); a wheel
+/// whose parameters are invalid leaves the chassis without wheels and logs
+/// the error.
+#[derive(Component, Debug, Clone, PartialEq)]
+pub struct SoilVehicle {
+    /// The wheels, in the order of [`SoilVehicleControls`] and
+    /// [`SoilVehicleTelemetry`].
+    pub wheels: Vec<RaycastWheelBuilder>,
+}
+
+impl SoilVehicle {
+    /// A vehicle of `wheels`.
+    pub fn new(wheels: Vec<RaycastWheelBuilder>) -> Self {
+        Self { wheels }
+    }
+}
+
+/// What one ray-cast wheel is driven with.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelControls {
+    /// Drive torque about the axle \[N m\], positive forward; default 0.
+    pub engine_torque: f32,
+    /// Brake torque \[N m\], >= 0 (less is none): it slows the spin and
+    /// never reverses it; default 0.
+    pub brake: f32,
+    /// Steering angle \[rad\] about the suspension direction; default 0.
+    pub steering: f32,
+}
+
+/// The controls of a [`SoilVehicle`]'s wheels, in its wheels' order, read
+/// before every physics step; a wheel without an entry is not driven.
+#[derive(Component, Debug, Clone, Default, PartialEq)]
+pub struct SoilVehicleControls(pub Vec<WheelControls>);
+
+/// A [`SoilVehicle`]'s wheels' telemetry after the last physics step, in
+/// its wheels' order: the body wheels' telemetry, the suspension's length
+/// and force, the spin, and the hub and axle to draw each wheel at.
+#[derive(Component, Debug, Clone, Default, PartialEq)]
+pub struct SoilVehicleTelemetry(pub Vec<RaycastWheelTelemetry>);

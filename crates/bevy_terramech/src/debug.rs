@@ -4,12 +4,15 @@ use bevy::prelude::*;
 
 use rapier_terramech::{ReactionComponent, WheelTelemetry};
 
-use crate::components::SoilWheelTelemetry;
+use crate::components::{SoilVehicleTelemetry, SoilWheelTelemetry};
+use crate::plugin::TerramechState;
 
 /// Draws, for every wheel on soil: the contact patch (a circle in the
 /// terrain plane at the contact point), the sinkage (a yellow bar from the
 /// contact point up to the soil surface) and the applied normal, traction
-/// and lateral forces as arrows scaled by `metres_per_newton`.
+/// and lateral forces as arrows scaled by `metres_per_newton`; and every
+/// ray-cast vehicle's wheels (which have no bodies to render) as their rims
+/// with a line from the hub to the contact.
 pub struct TerramechDebugPlugin {
     /// Arrow length per newton \[m/N\]; default 0.5 m per kN, so the demo
     /// rover's 1.1 kN wheel load draws an arrow about its wheel's diameter.
@@ -34,27 +37,64 @@ impl Plugin for TerramechDebugPlugin {
     }
 }
 
-fn draw_contacts(mut gizmos: Gizmos, scale: Res<DebugScale>, wheels: Query<&SoilWheelTelemetry>) {
+fn draw_contacts(
+    mut gizmos: Gizmos,
+    scale: Res<DebugScale>,
+    wheels: Query<&SoilWheelTelemetry>,
+    vehicles: Query<(Entity, &SoilVehicleTelemetry)>,
+    state: Res<TerramechState>,
+) {
     for t in &wheels {
-        let t = &t.0;
-        if !t.in_contact {
+        draw_contact(&mut gizmos, &t.0, scale.0);
+    }
+    for (entity, telemetry) in &vehicles {
+        let Some(vehicle) = state
+            .vehicle(entity)
+            .and_then(|h| state.plugin.vehicles.get(h))
+        else {
             continue;
-        }
-        let point = t.contact_point_ws;
-        let normal = t.normal_ws;
-        let surface = point + normal * t.sinkage;
-        let orientation = Quat::from_rotation_arc(Vec3::Z, normal);
-        gizmos.circle(
-            Isometry3d::new(surface, orientation),
-            0.1 + t.sinkage,
-            Color::srgb(0.9, 0.6, 0.2),
-        );
-        gizmos.line(point, surface, Color::srgb(1.0, 0.9, 0.1));
-        for (force, color) in force_arrows(t) {
-            let end = surface + force * scale.0;
-            if end.is_finite() && force.length_squared() > 0.0 {
-                gizmos.arrow(surface, end, color);
+        };
+        for (wheel, t) in vehicle.wheels.iter().zip(&telemetry.0) {
+            let radius = wheel.geometry().radius() as f32;
+            let axle = t.axle_ws.normalize_or(Vec3::Y);
+            if t.hub_ws.is_finite() {
+                gizmos.circle(
+                    Isometry3d::new(t.hub_ws, Quat::from_rotation_arc(Vec3::Z, axle)),
+                    radius,
+                    Color::srgb(0.8, 0.8, 0.85),
+                );
+                if t.wheel.in_contact {
+                    gizmos.line(
+                        t.hub_ws,
+                        t.wheel.contact_point_ws,
+                        Color::srgb(0.8, 0.8, 0.85),
+                    );
+                }
             }
+            draw_contact(&mut gizmos, &t.wheel, scale.0);
+        }
+    }
+}
+
+/// One wheel's patch, sinkage and force arrows, if it touches soil.
+fn draw_contact(gizmos: &mut Gizmos, t: &WheelTelemetry, metres_per_newton: f32) {
+    if !t.in_contact {
+        return;
+    }
+    let point = t.contact_point_ws;
+    let normal = t.normal_ws;
+    let surface = point + normal * t.sinkage;
+    let orientation = Quat::from_rotation_arc(Vec3::Z, normal);
+    gizmos.circle(
+        Isometry3d::new(surface, orientation),
+        0.1 + t.sinkage,
+        Color::srgb(0.9, 0.6, 0.2),
+    );
+    gizmos.line(point, surface, Color::srgb(1.0, 0.9, 0.1));
+    for (force, color) in force_arrows(t) {
+        let end = surface + force * metres_per_newton;
+        if end.is_finite() && force.length_squared() > 0.0 {
+            gizmos.arrow(surface, end, color);
         }
     }
 }

@@ -4,7 +4,9 @@
 //! Add [`TerramechPlugin`] next to `RapierPhysicsPlugin::<BevyTerramechHooks>`
 //! (or `BevyTerramechHooks<YourHooks>` with
 //! [`TerramechPlugin::with_user_hooks`] to keep your own hooks), then mark
-//! colliders with [`SoilCollider`] and wheel colliders with [`SoilWheel`].
+//! colliders with [`SoilCollider`] and wheel colliders with [`SoilWheel`],
+//! or make a chassis a ray-cast vehicle with [`SoilVehicle`] (driven by its
+//! [`SoilVehicleControls`], reporting [`SoilVehicleTelemetry`]).
 //! The plugin takes bevy_rapier3d's step over in whichever schedule it
 //! steps in, for every `TimestepMode`, with its stages around each Rapier
 //! step; a set-up it cannot serve stops the app at startup with a
@@ -69,7 +71,10 @@ mod plugin;
 mod systems;
 
 pub use asset::{SoilAsset, SoilAssetLoader};
-pub use components::{ModelKind, SoilCollider, SoilSource, SoilWheel, SoilWheelTelemetry};
+pub use components::{
+    ModelKind, SoilCollider, SoilSource, SoilVehicle, SoilVehicleControls, SoilVehicleTelemetry,
+    SoilWheel, SoilWheelTelemetry, WheelControls,
+};
 pub use debug::TerramechDebugPlugin;
 pub use hooks::BevyTerramechHooks;
 pub use plugin::{

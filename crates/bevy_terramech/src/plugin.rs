@@ -10,9 +10,9 @@ use bevy::ecs::system::{SystemParam, SystemParamItem};
 use bevy::prelude::*;
 use bevy_rapier3d::plugin::systems::step_simulation as rapier_step_simulation;
 use bevy_rapier3d::prelude::*;
-use bevy_rapier3d::rapier::prelude::ColliderHandle;
+use bevy_rapier3d::rapier::prelude::{ColliderHandle, RigidBodyHandle};
 use rapier_terramech::{
-    SteppingStrategy, Terramech, TerramechError, TerramechSettings, WheelHandle,
+    SoilVehicleHandle, SteppingStrategy, Terramech, TerramechError, TerramechSettings, WheelHandle,
 };
 
 use crate::asset::{SoilAsset, SoilAssetLoader};
@@ -29,12 +29,20 @@ pub struct TerramechState {
     // random order must not reach the simulation.
     pub(crate) wheels: BTreeMap<Entity, RegisteredWheel>,
     pub(crate) soils: BTreeMap<Entity, ColliderHandle>,
+    /// Each vehicle entity's chassis body and its vehicle, None when its
+    /// wheels were invalid.
+    pub(crate) vehicles: BTreeMap<Entity, (RigidBodyHandle, Option<SoilVehicleHandle>)>,
 }
 
 impl TerramechState {
     /// The plugin's wheel of `entity`.
     pub fn wheel(&self, entity: Entity) -> Option<WheelHandle> {
         self.wheels.get(&entity).and_then(|w| w.handle)
+    }
+
+    /// The plugin's ray-cast vehicle of `entity`.
+    pub fn vehicle(&self, entity: Entity) -> Option<SoilVehicleHandle> {
+        self.vehicles.get(&entity).and_then(|v| v.1)
     }
 }
 
@@ -238,6 +246,8 @@ where
                 systems::refuse_several_contexts,
                 systems::register_soils.run_if(setup_ok),
                 systems::register_wheels.run_if(setup_ok),
+                systems::register_vehicles.run_if(setup_ok),
+                systems::apply_vehicle_controls.run_if(setup_ok),
             )
                 .chain()
                 .in_set(TerramechSystems::Register),

@@ -10,7 +10,10 @@ use bevy_rapier3d::rapier::prelude::IntegrationParameters;
 use rapier_terramech::WheelBuilder;
 
 use crate::asset::SoilAsset;
-use crate::components::{SoilCollider, SoilWheel, SoilWheelTelemetry};
+use crate::components::{
+    SoilCollider, SoilVehicle, SoilVehicleControls, SoilVehicleTelemetry, SoilWheel,
+    SoilWheelTelemetry,
+};
 use crate::hooks::{BevyTerramechHooks, RapierHooks};
 use crate::plugin::{RegisteredWheel, TerramechSetup, TerramechSetupError, TerramechState};
 
@@ -83,10 +86,12 @@ pub(crate) fn register_wheels(
             continue;
         };
         if let Some(handle) = registered.handle {
-            state
-                .plugin
-                .wheels
-                .remove(handle, &mut ctx.joints.impulse_joints);
+            state.plugin.wheels.remove(
+                handle,
+                &ctx.colliders.colliders,
+                &mut ctx.rigidbody_set.bodies,
+                &mut ctx.joints.impulse_joints,
+            );
             // The entity may be gone with its wheel: nothing to put back.
             match registered.user_hooks {
                 Some(hooks) => commands.entity(entity).try_insert(hooks),
@@ -111,10 +116,12 @@ pub(crate) fn register_wheels(
         match built {
             Ok(built) => {
                 if let Some(old) = state.wheels.remove(&entity).and_then(|r| r.handle) {
-                    state
-                        .plugin
-                        .wheels
-                        .remove(old, &mut ctx.joints.impulse_joints);
+                    state.plugin.wheels.remove(
+                        old,
+                        &ctx.colliders.colliders,
+                        &mut ctx.rigidbody_set.bodies,
+                        &mut ctx.joints.impulse_joints,
+                    );
                 }
                 let handle = state.plugin.wheels.insert(
                     built,
@@ -149,6 +156,68 @@ pub(crate) fn register_wheels(
                     },
                 );
             }
+        }
+    }
+}
+
+pub(crate) fn register_vehicles(
+    mut commands: Commands,
+    mut state: ResMut<TerramechState>,
+    vehicles: Query<(Entity, Ref<SoilVehicle>, &RapierRigidBodyHandle)>,
+    mut removed: RemovedComponents<SoilVehicle>,
+) {
+    let state = &mut *state;
+    for entity in removed.read() {
+        if let Some((_, Some(handle))) = state.vehicles.remove(&entity) {
+            state.plugin.vehicles.remove(handle);
+        }
+    }
+    for (entity, vehicle, body) in &vehicles {
+        let registered = state.vehicles.get(&entity).map(|v| v.0) == Some(body.0);
+        if registered && !vehicle.is_changed() {
+            continue;
+        }
+        if let Some((_, Some(old))) = state.vehicles.remove(&entity) {
+            state.plugin.vehicles.remove(old);
+        }
+        let built: Result<Vec<_>, _> = vehicle.wheels.iter().map(|w| w.build()).collect();
+        let handle = match built {
+            Ok(wheels) => {
+                let vehicle = rapier_terramech::SoilVehicle::new(body.0, wheels);
+                commands
+                    .entity(entity)
+                    .insert(SoilVehicleTelemetry::default());
+                Some(state.plugin.vehicles.insert(vehicle))
+            }
+            Err(e) => {
+                error!("{entity}: {e}; the vehicle has no wheels");
+                None
+            }
+        };
+        state.vehicles.insert(entity, (body.0, handle));
+    }
+}
+
+/// Copies each vehicle's controls into its wheels for the coming step.
+pub(crate) fn apply_vehicle_controls(
+    mut state: ResMut<TerramechState>,
+    controls: Query<(Entity, &SoilVehicleControls)>,
+) {
+    let state = &mut *state;
+    for (entity, controls) in &controls {
+        let Some(vehicle) = state
+            .vehicles
+            .get(&entity)
+            .and_then(|v| v.1)
+            .and_then(|h| state.plugin.vehicles.get_mut(h))
+        else {
+            continue;
+        };
+        for (k, wheel) in vehicle.wheels.iter_mut().enumerate() {
+            let c = controls.0.get(k).copied().unwrap_or_default();
+            wheel.engine_torque = c.engine_torque;
+            wheel.brake = c.brake;
+            wheel.steering = c.steering;
         }
     }
 }
@@ -341,11 +410,21 @@ pub(crate) fn step_simulation<U>(
     }
 }
 
-/// Each wheel's telemetry after the run's last Rapier step.
+/// Each wheel's and vehicle's telemetry after the run's last Rapier step.
 pub(crate) fn write_telemetry(
     state: Res<TerramechState>,
     mut telemetry: Query<(Entity, &mut SoilWheelTelemetry)>,
+    mut vehicles: Query<(Entity, &mut SoilVehicleTelemetry)>,
 ) {
+    for (entity, mut t) in &mut vehicles {
+        if let Some(vehicle) = state
+            .vehicle(entity)
+            .and_then(|h| state.plugin.vehicles.get(h))
+        {
+            t.0.clear();
+            t.0.extend(vehicle.wheels.iter().map(|w| *w.telemetry()));
+        }
+    }
     for (entity, mut t) in &mut telemetry {
         if let Some(wheel) = state
             .wheels

@@ -8,13 +8,27 @@
 //! into a gap): on a soil collider it sinks by the model and meets the
 //! soil's reaction; on any other collider it is a rigid wheel with that
 //! collider's friction. The wheel is massless along its suspension, so the
-//! suspension carries what the soil bears at the wheel's sinkage. Its
-//! spin and the chassis meet in bounded rows solved in closed form before
-//! each Rapier step (the paper's rows, between the wheel's inertia and
-//! the chassis' effective mass at the contact): a row can only stop the
-//! slip it acts on, never reverse it, so the spin is stable at any step.
+//! suspension carries what the soil bears at the wheel's sinkage.
+//!
+//! Before each Rapier step the wheels meet the chassis in the paper's
+//! bounded rows, solved by projected Gauss-Seidel over all the vehicle's
+//! wheels against the chassis' effective mass at each contact:
+//! - the normal row is the suspension (spring and damper) in series with
+//!   the soil's yield, taken at the step's end as the chassis closes on
+//!   the ground, so a stiff, well-damped suspension does not set a rocking
+//!   chassis bouncing at 1/60 s;
+//! - the traction row between the spin and the chassis is the model's
+//!   traction linearised in the slip velocity, taken at the step's end, so
+//!   a motor whose torque falls with speed does not set the spin swinging
+//!   and a steady wheel's traction is exactly the model's;
+//! - the brake, the residual torque, the compaction and the lateral force
+//!   are rows that stop the motion they act on up to their bounds and
+//!   never reverse it.
+//!
 //! The forces on the chassis are applied for the Rapier step, as Rapier's
-//! controller applies its impulses.
+//! controller applies its impulses. A world whose only soil wheels are
+//! ray-cast takes one Rapier step per step (the stepping strategy is for
+//! body wheels).
 
 use rapier3d::data::{Arena, Index};
 use rapier3d::prelude::*;
@@ -196,6 +210,7 @@ impl RaycastWheelBuilder {
             spin: 0.0,
             suspension_length: self.suspension.rest_length,
             sinkage: None,
+            traction_slope: None,
             telemetry: RaycastWheelTelemetry::default(),
         })
     }
@@ -214,6 +229,10 @@ pub struct RaycastWheelTelemetry {
     pub suspension_force: f32,
     /// The spin \[rad/s\], positive rolling forward.
     pub spin: f32,
+    /// The hub in world space \[m\], where to draw the wheel.
+    pub hub_ws: Vector,
+    /// The axle in world space (unit, steered).
+    pub axle_ws: Vector,
 }
 
 /// A wheel of a [`SoilVehicle`]: its geometry, the controls the user sets
@@ -237,6 +256,9 @@ pub struct RaycastWheel {
     /// The sinkage the soil under it has yielded to \[m\], None off the
     /// soil: a plastic soil's memory, never read back from the telemetry.
     pub(crate) sinkage: Option<f32>,
+    /// The traction's slope the step last evaluated, reused while the
+    /// wheel stays near where it was taken.
+    pub(crate) traction_slope: Option<crate::step::TractionSlope>,
     pub(crate) telemetry: RaycastWheelTelemetry,
 }
 

@@ -233,6 +233,7 @@ impl WheelBuilder {
             rows: [Row::default(); 5],
             memory: StepMemory::default(),
             explicit: None,
+            user_fast_rotation: false,
         })
     }
 }
@@ -256,6 +257,9 @@ pub struct Wheel {
     /// An explicit wheel's forces since the start of the last call of
     /// `Terramech::step`.
     pub(crate) explicit: Option<ExplicitWheel>,
+    /// Whether its body was allowed fast rotation before it was
+    /// registered, put back when it is removed.
+    pub(crate) user_fast_rotation: bool,
 }
 
 impl Wheel {
@@ -330,7 +334,7 @@ impl WheelSet {
     /// registered is replaced.
     pub fn insert(
         &mut self,
-        wheel: Wheel,
+        mut wheel: Wheel,
         colliders: &mut ColliderSet,
         bodies: &mut RigidBodySet,
     ) -> WheelHandle {
@@ -338,6 +342,7 @@ impl WheelSet {
             let hooks = collider.active_hooks() | ActiveHooks::FILTER_CONTACT_PAIRS;
             collider.set_active_hooks(hooks);
             if let Some(body) = collider.parent().and_then(|b| bodies.get_mut(b)) {
+                wheel.user_fast_rotation = body.is_fast_rotation_allowed();
                 body.set_allow_fast_rotation(true);
                 // A sleeping wheel keeps its rows until it wakes; a new
                 // registration must take effect now.
@@ -354,13 +359,25 @@ impl WheelSet {
     }
 
     /// Unregisters a wheel and removes its joints; its collider contacts
-    /// soil rigidly again.
+    /// soil rigidly again, and its body's speed cap is as it was before
+    /// [`WheelSet::insert`] lifted it (a rigid contact under a wheel that
+    /// may spin without a cap sank into the ground at Rapier's default
+    /// parameters).
     pub fn remove(
         &mut self,
         handle: WheelHandle,
+        colliders: &ColliderSet,
+        bodies: &mut RigidBodySet,
         impulse_joints: &mut ImpulseJointSet,
     ) -> Option<Wheel> {
         let mut wheel = self.take(handle)?;
+        if let Some(body) = colliders
+            .get(wheel.collider)
+            .and_then(|c| c.parent())
+            .and_then(|b| bodies.get_mut(b))
+        {
+            body.set_allow_fast_rotation(wheel.user_fast_rotation);
+        }
         if let Some(joints) = wheel.joints.take() {
             impulse_joints.remove(joints.centre, true);
             impulse_joints.remove(joints.rim, true);

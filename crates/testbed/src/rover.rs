@@ -6,6 +6,7 @@ use rapier_terramech::{
     ApplicationMode, RaycastWheelBuilder, Regularization, SoilVehicle, SoilVehicleHandle,
     Suspension, Terramech, WheelBuilder, WheelHandle,
 };
+use rapier3d::control::{DynamicRayCastVehicleController, WheelTuning};
 use rapier3d::prelude::*;
 use terramech::steady::Actuation;
 
@@ -234,27 +235,56 @@ pub struct RaycastRover {
     pub vehicle: SoilVehicleHandle,
 }
 
-/// The twin's suspension stiffness per wheel \[N/m\]: its natural
-/// frequency under a wheel's share of the rover is 29 rad/s, stiff against
-/// the soil's sinkage and slow against a 60 Hz step split in four.
-pub const RAYCAST_SUSPENSION_STIFFNESS: f32 = 1.0e5;
+/// A ray-cast twin's suspension, the same on every wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaycastTuning {
+    /// Stiffness per wheel \[N/m\].
+    pub stiffness: f32,
+    /// Damping as a fraction of critical under a wheel's share of the
+    /// rover.
+    pub damping_ratio: f32,
+}
 
-/// The twin's suspension rest length \[m\].
+impl RaycastTuning {
+    /// Stiff and critically damped: its natural frequency under a wheel's
+    /// share of the rover is 29 rad/s, so the twin's wheels sink as the
+    /// rover's unsprung ones do.
+    pub const TWIN: Self = Self {
+        stiffness: 1.0e5,
+        damping_ratio: 1.0,
+    };
+
+    /// A car's: 16 rad/s (2.5 Hz), 40% of critical damping, soft enough
+    /// for Rapier's `DynamicRayCastVehicleController`, whose suspension
+    /// forces are explicit, to roll a rocking chassis without growing (the
+    /// twin's rolled it over at 1/60 s on the benchmark's heightfield).
+    pub const CAR: Self = Self {
+        stiffness: 3.0e4,
+        damping_ratio: 0.4,
+    };
+
+    /// The damping per wheel \[N s/m\] under a quarter of `mass` \[kg\].
+    fn damping(&self, mass: f32) -> f32 {
+        2.0 * self.damping_ratio * (self.stiffness * mass / 4.0).sqrt()
+    }
+}
+
+/// The twins' suspension rest length \[m\].
 pub const RAYCAST_REST_LENGTH: f32 = 0.2;
 
 impl RaycastRover {
     /// Spawns the twin of [`Rover::spawn`]'s rover (wheels' lowest points
-    /// on the plane z = 0 of `pose`) into `bodies`, `colliders` and
-    /// `plugin`.
+    /// on the plane z = 0 of `pose`) on `tuning`'s suspension into `bodies`,
+    /// `colliders` and `plugin`.
     pub fn spawn(
         spec: &RoverSpec,
+        tuning: &RaycastTuning,
         pose: Pose,
         bodies: &mut RigidBodySet,
         colliders: &mut ColliderSet,
         plugin: &mut Terramech,
     ) -> Self {
         let total = spec.chassis_mass + 4.0 * spec.wheel_mass;
-        let quarter = total / 4.0;
         // The wheels touch the ground on relaxed springs, their centres r
         // above it; the connection points are 0.1 m below the chassis'
         // centre.
@@ -270,13 +300,13 @@ impl RaycastRover {
             bodies,
         );
         let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
-        let damping = 2.0 * (RAYCAST_SUSPENSION_STIFFNESS * quarter).sqrt();
+        let damping = tuning.damping(total);
         let inertia = 0.5 * spec.wheel_mass * spec.wheel_radius * spec.wheel_radius;
         let wheels = [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
             .map(|(x, y)| {
                 RaycastWheelBuilder::new(
                     Vector::new(x, y, -0.1),
-                    Suspension::new(RAYCAST_REST_LENGTH, RAYCAST_SUSPENSION_STIFFNESS, damping),
+                    Suspension::new(RAYCAST_REST_LENGTH, tuning.stiffness, damping),
                     spec.wheel_radius,
                     spec.wheel_width,
                     inertia,
@@ -299,5 +329,94 @@ impl RaycastRover {
                 wheel.engine_torque = motor_torque(throttle, wheel.spin());
             }
         }
+    }
+}
+
+/// The rover's ray-cast twin as Rapier's own
+/// `DynamicRayCastVehicleController` builds it (z up, heading +x): the
+/// same chassis, masses, wheel positions, suspension and motors as
+/// [`RaycastRover`], on rigid ground only; the reference the soil ray-cast
+/// vehicle's cost is measured against.
+#[derive(Debug)]
+pub struct RapierRaycastRover {
+    /// Rapier's controller; its `chassis` is the chassis body.
+    pub controller: DynamicRayCastVehicleController,
+}
+
+impl RapierRaycastRover {
+    /// Spawns it on `tuning`'s suspension with its wheels' lowest points on
+    /// the plane z = 0 of `pose`, as [`RaycastRover::spawn`] does.
+    pub fn spawn(
+        spec: &RoverSpec,
+        tuning: &RaycastTuning,
+        pose: Pose,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+    ) -> Self {
+        let total = spec.chassis_mass + 4.0 * spec.wheel_mass;
+        let chassis_height = spec.wheel_radius + RAYCAST_REST_LENGTH + 0.1;
+        let chassis = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(pose * Pose::from_translation(Vector::new(0.0, 0.0, chassis_height))),
+        );
+        let h = spec.chassis_half_extents;
+        colliders.insert_with_parent(
+            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(total),
+            chassis,
+            bodies,
+        );
+        let mut controller = DynamicRayCastVehicleController::new(chassis);
+        controller.index_up_axis = 2;
+        controller.index_forward_axis = 0;
+        // Rapier's suspension constants are per unit of chassis mass.
+        let damping = tuning.damping(total) / total;
+        let rapier_tuning = WheelTuning {
+            suspension_stiffness: tuning.stiffness / total,
+            suspension_compression: damping,
+            suspension_damping: damping,
+            friction_slip: 0.8,
+            max_suspension_force: f32::MAX,
+            ..WheelTuning::default()
+        };
+        let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+        for (x, y) in [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)] {
+            // Rapier's wheels roll along normal x axle, so the axle that
+            // rolls them along +x under a +z normal is -y.
+            controller.add_wheel(
+                Vector::new(x, y, -0.1),
+                -Vector::Z,
+                -Vector::Y,
+                RAYCAST_REST_LENGTH,
+                spec.wheel_radius,
+                &rapier_tuning,
+            );
+        }
+        Self { controller }
+    }
+
+    /// Sets each wheel's engine force to [`motor_torque`] at `throttle` in
+    /// [-1, 1] over the radius, at the spin of a wheel rolling at the
+    /// vehicle's speed.
+    pub fn drive(&mut self, throttle: f32) {
+        let speed = self.controller.current_vehicle_speed;
+        for wheel in self.controller.wheels_mut() {
+            wheel.engine_force = motor_torque(throttle, speed / wheel.radius) / wheel.radius;
+        }
+    }
+
+    /// Rapier's update of the vehicle for a step of `dt` \[s\] in `physics`,
+    /// before that step.
+    pub fn update(&mut self, physics: &mut PhysicsWorld) {
+        let filter = QueryFilter::default()
+            .exclude_sensors()
+            .exclude_rigid_body(self.controller.chassis);
+        let queries = physics.broad_phase.as_query_pipeline_mut(
+            physics.narrow_phase.query_dispatcher(),
+            &mut physics.bodies,
+            &mut physics.colliders,
+            filter,
+        );
+        self.controller
+            .update_vehicle(physics.integration_parameters.dt, queries);
     }
 }

@@ -31,12 +31,13 @@ use web_time::Instant;
 use rapier3d::prelude::*;
 
 pub(crate) use joints::WheelJoints;
+pub(crate) use raycast::TractionSlope;
 pub(crate) use rows::Row;
 use rows::YieldMemory;
 
 use crate::TerramechError;
 use crate::hooks::TerramechHooks;
-use crate::settings::{StepTimings, TerramechSettings};
+use crate::settings::{StepTimings, SteppingStrategy, TerramechSettings};
 use crate::soil::SoilSet;
 use crate::telemetry::{ReactionComponent, WheelTelemetry};
 use crate::vehicle::SoilVehicleSet;
@@ -253,11 +254,20 @@ impl Terramech {
     /// order: take each with [`Terramech::pre_split_step`] before it, Rapier's
     /// pipeline at its [`SplitStep::params`], and [`Terramech::post_step`]
     /// after it.
+    ///
+    /// The strategy is for the body wheels' rows; a world without body
+    /// wheels (ray-cast vehicles only, or none) takes one Rapier step at the
+    /// caller's `params`, so that ray-cast vehicles cost what ray-cast cars
+    /// cost.
     pub fn split_steps(
         &self,
         params: &IntegrationParameters,
     ) -> impl Iterator<Item = SplitStep> + use<> {
-        let stepping = self.settings.stepping;
+        let stepping = if self.wheels.is_empty() {
+            SteppingStrategy::Unchanged
+        } else {
+            self.settings.stepping
+        };
         let params = stepping.rapier_parameters(params);
         (0..stepping.steps_per_call()).map(move |split| SplitStep {
             params,
@@ -340,6 +350,15 @@ impl Terramech {
             }
         }
         for (_, vehicle) in vehicles.vehicles.iter_mut() {
+            // A driven wheel wakes its chassis, as Rapier's ray-cast
+            // controller does: a parked car the user drives off must move.
+            let driven = vehicle.wheels.iter().any(|w| w.engine_torque != 0.0);
+            if driven
+                && bodies.get(vehicle.chassis).is_some_and(|b| b.is_sleeping())
+                && let Some(body) = bodies.get_mut(vehicle.chassis)
+            {
+                body.wake_up(true);
+            }
             let filter = QueryFilter::default()
                 .exclude_sensors()
                 .exclude_rigid_body(vehicle.chassis);

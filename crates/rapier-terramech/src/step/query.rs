@@ -85,19 +85,8 @@ pub(crate) fn query(
         // came within reach (a wheel just spawned or teleported): without
         // this, such a wheel would get no soil for a step, fall, and land
         // spinning.
-        let reach = Aabb::new(
-            centre_ws - Vector::splat(shape.reach()),
-            centre_ws + Vector::splat(shape.reach()),
-        );
-        for (other, model) in soils.iter() {
-            let near = colliders.get(other).is_some_and(|c| {
-                c.shape()
-                    .compute_aabb(&collider_pose_ws(c, bodies))
-                    .intersects(&reach)
-            });
-            if near {
-                consider(&mut best, other, model);
-            }
+        for (other, model) in soils_near(soils, colliders, bodies, shape.aabb(centre_ws)) {
+            consider(&mut best, other, model);
         }
     }
     let (frame, model) = best?;
@@ -107,6 +96,24 @@ pub(crate) fn query(
         centre_ws,
         frame,
         model,
+    })
+}
+
+/// The soil colliders whose bounding boxes at their bodies' current poses
+/// meet `aabb`, scanned directly: the broad and narrow phases know a
+/// collider only from the step after it came within reach.
+pub(crate) fn soils_near<'a>(
+    soils: &'a SoilSet,
+    colliders: &'a ColliderSet,
+    bodies: &'a RigidBodySet,
+    aabb: Aabb,
+) -> impl Iterator<Item = (ColliderHandle, &'a Model)> {
+    soils.iter().filter(move |(handle, _)| {
+        colliders.get(*handle).is_some_and(|c| {
+            c.shape()
+                .compute_aabb(&collider_pose_ws(c, bodies))
+                .intersects(&aabb)
+        })
     })
 }
 
@@ -152,6 +159,12 @@ impl WheelShape {
     /// The farthest any point of the tread is from the centre \[m\].
     pub(crate) fn reach(&self) -> f32 {
         self.radius.hypot(self.half_width)
+    }
+
+    /// The box around the tread centred at `centre_ws`.
+    pub(crate) fn aabb(&self, centre_ws: Vector) -> Aabb {
+        let reach = Vector::splat(self.reach());
+        Aabb::new(centre_ws - reach, centre_ws + reach)
     }
 
     /// Where the tread meets the soil, for a soil normal `normal_ws`

@@ -1,6 +1,6 @@
 //! The ray-cast wheels' step (see [`crate::vehicle`]): the ground under
 //! each wheel, its suspension's equilibrium with the soil, and the rows
-//! between its spin and the chassis, solved in closed form.
+//! between the wheels' spins, the soil and the chassis.
 
 use rapier3d::prelude::*;
 use terramech::Bearing;
@@ -24,14 +24,21 @@ const MIN_SUSPENSION_COS: f32 = 0.2;
 /// of the radius: the law's stiffness vanishes at zero sinkage.
 const MIN_LINEARISATION_SINKAGE: f32 = 1e-4;
 
-/// Passes over a vehicle's stopping rows (compaction, lateral), all its
-/// wheels together: projected Gauss-Seidel on the chassis' rigid motion.
-const STOPPING_ROW_PASSES: usize = 4;
+/// The most projected Gauss-Seidel passes over a vehicle's rows, all its
+/// wheels together: a parked car's rows share its weight on a slope as the
+/// wheels' capacities allow, where one pass left it creeping (8 passes let
+/// the test car creep 2.6 mm in 5 s on a 15 degree side slope, 16 held it
+/// to 0.03 mm).
+const MAX_ROW_PASSES: usize = 32;
 
-/// Projected Gauss-Seidel passes over a wheel's traction and brake rows:
-/// the pair settles to 1e-3 of its impulse in fewer for every wheel and
-/// chassis tried.
-const SPIN_ROW_ITERATIONS: usize = 8;
+/// The passes stop once no row's force changes by more than this fraction
+/// of the vehicle's normal force in one.
+const ROW_TOLERANCE: f32 = 1e-5;
+
+/// Projected Gauss-Seidel iterations over a wheel's rows on its spin
+/// (traction, brake, residual torque) in each pass: they settle to 1e-3 of
+/// their impulse in fewer for every wheel and chassis tried.
+const SPIN_ROW_ITERATIONS: usize = 1;
 
 /// The Newton steps that place a wheel meeting the soil: each at least
 /// halves the distance to the balance (the stiffness estimate is at most
@@ -55,37 +62,300 @@ pub(crate) struct Touch {
     /// Whether the ground is soil.
     soil: bool,
     evaluation: Option<super::evaluate::Evaluation>,
-    /// Traction, compaction, residual torque and lateral bounds.
-    bounds: [f32; 4],
-    /// The normal force \[N\] and what the suspension carries.
-    normal: f32,
-    suspension_force: f32,
+    traction: TractionLaw,
+    /// Compaction, residual torque and lateral bounds.
+    bounds: [f32; 3],
+    normal: NormalRow,
+    /// The cosine between the suspension and the ground's normal.
+    cos: f32,
+    /// The suspension's and the soil's stiffness over the step (spring
+    /// plus damping over dt) \[N/m\], the soil's infinite where it holds.
+    suspension_stiffness: f32,
+    soil_stiffness: f32,
     /// The spin after the drive \[rad/s\].
     spin: f32,
+    /// The connection point, the suspension's direction and the axle.
+    top_ws: Vector,
+    direction_ws: Vector,
+    axle_ws: Vector,
+    /// The suspension's length and the sinkage with the chassis held at
+    /// its step-start pose \[m\].
     l: f32,
     sinkage: f32,
-    max_normal: f32,
 }
 
-/// A force on the chassis (and its reaction on the ground's body).
+/// The normal row: the suspension and the soil under it against the
+/// chassis' motion along the ground's normal over the step, an implicit
+/// spring (a force from the step-start pose alone lets the chassis' roll
+/// on a stiff, well-damped suspension grow at 1/60 s).
+#[derive(Debug, Clone, Copy)]
+struct NormalRow {
+    /// The normal force with the chassis held at its step-start pose \[N\].
+    start: f32,
+    /// What the row holds so far \[N\].
+    force: f32,
+    /// Its growth per metre the chassis closes on the ground \[N/m\].
+    stiffness: f32,
+    /// The row's force at a speed v along the normal, every other force
+    /// held, is `base` - `slope` v: the spring taken at the step's end.
+    base: f32,
+    slope: f32,
+    /// The most the suspension carries, along the normal \[N\].
+    max: f32,
+    /// Coulomb's coefficient on rigid ground, whose traction and lateral
+    /// bounds follow the normal force.
+    friction: Option<f32>,
+}
+
+/// The traction against the slip velocity w = r omega - u \[m/s\] (the
+/// rim's speed over the ground's, along the heading): on soil the model's
+/// traction at the step's start, linearised in w, so that the row solves
+/// for the slip the step ends with (a hard row at the step-start traction
+/// lets a spin driven by a motor whose torque falls with speed swing
+/// between two slips at 1/60 s); on rigid ground Coulomb friction.
+#[derive(Debug, Clone, Copy)]
+struct TractionLaw {
+    /// The slip velocity the law was evaluated at \[m/s\].
+    slip_velocity: f32,
+    /// The traction there \[N\], along the heading, of the sign of w.
+    force: f32,
+    /// dF/dw \[N s/m\], >= 0; infinite on rigid ground (a hard row).
+    slope: f32,
+    /// The most the contact can carry \[N\]: the patch's shear strength on
+    /// soil, mu N on rigid ground.
+    capacity: f32,
+}
+
+impl TractionLaw {
+    /// The traction when every other force would leave the slip velocity
+    /// at `w_free` and a traction F changes it by -F `compliance` over the
+    /// step (`gain` its inverse, `damping` 1 / (1 + slope compliance)): the
+    /// law at the end-of-step slip (so a steady wheel's traction is the
+    /// model's), held between zero and the force that stops the slip (a row
+    /// that never reverses the slip it acts on).
+    fn solve(&self, w_free: f32, gain: f32, damping: f32) -> f32 {
+        let stop = w_free * gain;
+        let law = if self.slope.is_finite() {
+            damping * (self.force + self.slope * (w_free - self.slip_velocity))
+        } else {
+            stop
+        };
+        law.clamp(stop.min(0.0), stop.max(0.0))
+            .clamp(-self.capacity, self.capacity)
+    }
+}
+
+/// The slip velocity step \[m/s\] of the traction's finite difference, as a
+/// fraction of the wheel's speed (rim or centre, at least the slip speed
+/// floor): one hundredth of a slip ratio.
+const TRACTION_SLOPE_STEP: f32 = 0.01;
+
+/// A traction slope is reused while the slip stays within this of where
+/// it was taken and the sinkage within [`SLOPE_REUSE_SINKAGE`] of its
+/// sinkage (relative): the slope only sets how fast the traction row
+/// settles, not where (a steady wheel's traction is the model's at any
+/// slope), and a second model evaluation every step cost as much as the
+/// first.
+const SLOPE_REUSE_SLIP: f64 = 0.02;
+const SLOPE_REUSE_SINKAGE: f32 = 0.1;
+
+/// A traction slope, per unit of slip ratio, and where it was taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TractionSlope {
+    /// dF/di \[N\].
+    per_slip: f32,
+    slip: f64,
+    sinkage: f32,
+    soil: ColliderHandle,
+}
+
+/// One touching wheel's rows and what they have applied so far; its force
+/// goes on the chassis (and the reaction on the ground's body).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Push {
     pair: ForcePair,
-    force: Vector,
     point: Vector,
-    /// The chassis-side stopping rows (compaction along the heading,
-    /// lateral), refined over the vehicle's wheels together: each row's
-    /// direction, its force so far and its bound.
-    stops: [Stop; 2],
+    normal_row: Jacobian,
+    forward_row: Jacobian,
+    lateral_row: Jacobian,
+    normal: NormalRow,
+    spin: SpinRows,
+    /// The rows that stop the chassis' motion: compaction along the
+    /// heading, lateral.
+    compaction: Stop,
+    lateral: Stop,
 }
 
-/// A row that stops the chassis' motion along `direction` at a contact
-/// point, holding at most `bound` \[N\].
+/// A row's Jacobian on the chassis, a direction at a contact point, and
+/// what a unit force along it does over the step.
+#[derive(Debug, Clone, Copy)]
+struct Jacobian {
+    linear: Vector,
+    angular: Vector,
+    /// h M^-1 J^T: the chassis' velocity change per newton.
+    linear_response: Vector,
+    angular_response: Vector,
+    /// h J M^-1 J^T, the row's speed change per newton \[m/(N s)\], and its
+    /// inverse (0 for a chassis that does not move).
+    compliance: f32,
+    gain: f32,
+    /// The ground's speed along the row \[m/s\].
+    ground_speed: f32,
+}
+
+impl Jacobian {
+    fn new(chassis: &Chassis, direction: Vector, point: Vector, ground: Vector, h: f32) -> Self {
+        let angular = (point - chassis.com).cross(direction);
+        let linear_response = chassis.inv_mass * direction * h;
+        let angular_response = (chassis.inv_inertia * angular) * h;
+        let compliance = direction.dot(linear_response) + angular.dot(angular_response);
+        Self {
+            linear: direction,
+            angular,
+            linear_response,
+            angular_response,
+            compliance,
+            gain: if compliance > 0.0 {
+                1.0 / compliance
+            } else {
+                0.0
+            },
+            ground_speed: ground.dot(direction),
+        }
+    }
+
+    /// The chassis' predicted speed along the row over the ground's.
+    fn speed(&self, chassis: &Chassis) -> f32 {
+        self.linear.dot(chassis.predicted_linvel) + self.angular.dot(chassis.predicted_angvel)
+            - self.ground_speed
+    }
+
+    fn push(&self, chassis: &mut Chassis, force: f32) {
+        chassis.predicted_linvel += self.linear_response * force;
+        chassis.predicted_angvel += self.angular_response * force;
+    }
+}
+
+/// The rows on a wheel's spin and the impulses they hold, as forces and
+/// torques over the step.
+#[derive(Debug, Clone, Copy)]
+struct SpinRows {
+    law: TractionLaw,
+    /// Traction along the heading \[N\], brake and residual torque on the
+    /// spin \[N m\].
+    traction: f32,
+    braking: f32,
+    torque: f32,
+    /// The spin after the drive \[rad/s\].
+    driven: f32,
+    radius: f32,
+    /// h / I, the spin's change per newton metre \[rad/(N m s)\], and I / h.
+    compliance: f32,
+    stiffness: f32,
+    /// The traction's [`TractionLaw::solve`] gain and damping, through the
+    /// spin and the chassis.
+    gain: f32,
+    damping: f32,
+    /// The brake's torque limit and the residual torque's bound \[N m\].
+    brake: f32,
+    residual_torque: f32,
+}
+
+impl SpinRows {
+    /// The spin \[rad/s\] the step ends with under `traction`, `braking`
+    /// and `torque`.
+    fn spin_with(&self, traction: f32, braking: f32, torque: f32) -> f32 {
+        self.driven + self.compliance * (braking + torque - traction * self.radius)
+    }
+
+    /// The torque that stops `spin` over the step, held to +-`bound`.
+    fn stopping(&self, spin: f32, bound: f32) -> f32 {
+        (-spin * self.stiffness).clamp(-bound, bound)
+    }
+}
+
+/// A row that stops the chassis' motion along its Jacobian, holding at
+/// most `bound` \[N\].
 #[derive(Debug, Clone, Copy)]
 struct Stop {
-    direction: Vector,
     force: f32,
     bound: f32,
+}
+
+impl Push {
+    /// The force on the chassis \[N\].
+    fn force(&self) -> Vector {
+        self.normal_row.linear * self.normal.force
+            + self.forward_row.linear * (self.spin.traction + self.compaction.force)
+            + self.lateral_row.linear * self.lateral.force
+    }
+
+    /// One projected Gauss-Seidel pass over the wheel's rows, each seeing
+    /// what every other row of the vehicle holds on `chassis` so far.
+    /// Returns the largest change of a force in it \[N\] (torques over the
+    /// radius).
+    fn relax(&mut self, chassis: &mut Chassis, floor: f32) -> f32 {
+        let held = [
+            self.normal.force,
+            self.spin.traction,
+            self.compaction.force,
+            self.lateral.force,
+            self.spin.braking / self.spin.radius,
+            self.spin.torque / self.spin.radius,
+        ];
+        let j = self.normal_row;
+        let row = &mut self.normal;
+        let v_free = j.speed(chassis) - row.force * j.compliance;
+        let force = (row.base - row.slope * v_free).clamp(0.0, row.max);
+        j.push(chassis, force - row.force);
+        row.force = force;
+        if let Some(mu) = row.friction {
+            self.spin.law.capacity = mu * force;
+            self.lateral.bound = mu * force;
+        }
+        let j = self.forward_row;
+        let rows = &mut self.spin;
+        let r = rows.radius;
+        let old = rows.traction;
+        // The chassis without this wheel's traction.
+        let u_free = j.speed(chassis) - old * j.compliance;
+        for _ in 0..SPIN_ROW_ITERATIONS {
+            let before = rows.spin_with(0.0, rows.braking, rows.torque);
+            rows.traction = rows.law.solve(r * before - u_free, rows.gain, rows.damping);
+            let driven = rows.spin_with(rows.traction, 0.0, rows.torque);
+            rows.braking = rows.stopping(driven, rows.brake);
+            // A braked wheel's T_rr (against its spin) turns it with its
+            // spin, as the body wheels' fixed row does.
+            let turning = rows.spin_with(rows.traction, rows.braking, 0.0);
+            let t_rr = rows.residual_torque;
+            rows.torque = if t_rr * turning < 0.0 && (r * turning).abs() > floor {
+                -t_rr
+            } else {
+                rows.stopping(turning, t_rr.abs())
+            };
+        }
+        j.push(chassis, rows.traction - old);
+        for (j, stop) in [
+            (self.forward_row, &mut self.compaction),
+            (self.lateral_row, &mut self.lateral),
+        ] {
+            let total = (stop.force - j.speed(chassis) * j.gain).clamp(-stop.bound, stop.bound);
+            j.push(chassis, total - stop.force);
+            stop.force = total;
+        }
+        let after = [
+            self.normal.force,
+            self.spin.traction,
+            self.compaction.force,
+            self.lateral.force,
+            self.spin.braking / self.spin.radius,
+            self.spin.torque / self.spin.radius,
+        ];
+        held.iter()
+            .zip(after)
+            .map(|(b, a)| (a - b).abs())
+            .fold(0.0, f32::max)
+    }
 }
 
 /// The chassis as the rows see it.
@@ -110,16 +380,6 @@ impl Chassis {
     fn push(&mut self, force: Vector, point: Vector, h: f32) {
         self.predicted_linvel += self.inv_mass * force * h;
         self.predicted_angvel += (self.inv_inertia * (point - self.com).cross(force)) * h;
-    }
-
-    fn predicted_velocity_at(&self, point: Vector) -> Vector {
-        self.predicted_linvel + self.predicted_angvel.cross(point - self.com)
-    }
-
-    /// The inverse of the mass a row along `dir` at `point` moves.
-    fn inv_mass_along(&self, dir: Vector, point: Vector) -> f32 {
-        let arm = (point - self.com).cross(dir);
-        (self.inv_mass * dir).dot(dir) + (self.inv_inertia * arm).dot(arm)
     }
 }
 
@@ -179,59 +439,43 @@ pub(crate) fn pre_step(
     // slide its wheels).
     for touch in touches.iter().flatten() {
         chassis.push(
-            touch.frame.normal_ws * touch.normal,
+            touch.frame.normal_ws * touch.normal.force,
             touch.frame.point_ws,
             h,
         );
     }
     // Wheel after wheel, each row sees what the rows before it did to the
-    // chassis (Gauss-Seidel), and the stopping rows are refined over all
-    // the wheels together: a parked car's rows share its weight on a slope
-    // as the wheels' capacities allow, where one pass left it creeping.
+    // chassis (Gauss-Seidel), over all the wheels together.
     let first = pushes.len();
-    for (wheel, touch) in vehicle.wheels.iter_mut().zip(touches.iter()) {
+    for (wheel, touch) in vehicle.wheels.iter().zip(touches.iter()) {
         if let Some(touch) = touch {
-            let push = roll(
+            pushes.push(rows(
                 wheel,
                 touch,
                 vehicle.chassis,
                 &chassis,
-                context,
                 queries.bodies,
-            );
-            chassis.push(
-                push.force - touch.frame.normal_ws * touch.normal,
-                push.point,
                 h,
-            );
-            pushes.push(push);
+            ));
         }
     }
-    for _ in 1..STOPPING_ROW_PASSES {
+    let floor = context.settings.slip_speed_floor;
+    let tolerance = ROW_TOLERANCE * pushes[first..].iter().map(|p| p.normal.start).sum::<f32>();
+    for _ in 0..MAX_ROW_PASSES {
+        let mut change = 0.0f32;
         for push in &mut pushes[first..] {
-            for stop in &mut push.stops {
-                let u = chassis
-                    .predicted_velocity_at(push.point)
-                    .dot(stop.direction);
-                let inv = chassis.inv_mass_along(stop.direction, push.point);
-                let total = (stop.force + stopping(u, inv, h, f32::INFINITY))
-                    .clamp(-stop.bound, stop.bound);
-                let change = stop.direction * (total - stop.force);
-                stop.force = total;
-                push.force += change;
-                chassis.push(change, push.point, h);
-            }
+            change = change.max(push.relax(&mut chassis, floor));
+        }
+        if change <= tolerance {
+            break;
         }
     }
-    let mut refined = pushes[first..].iter();
+    let mut solved = pushes[first..].iter_mut();
     for (wheel, touch) in vehicle.wheels.iter_mut().zip(touches.iter()) {
-        if touch.is_some()
-            && let Some(push) = refined.next()
+        if let Some(touch) = touch
+            && let Some(push) = solved.next()
         {
-            let c = &mut wheel.telemetry.wheel.components;
-            // Compaction is reported against the heading.
-            c[ReactionComponent::Compaction as usize].applied = -push.stops[0].force;
-            c[ReactionComponent::Lateral as usize].applied = push.stops[1].force;
+            finish(wheel, touch, push);
         }
     }
 }
@@ -248,7 +492,7 @@ pub(crate) fn apply(
             saved,
             bodies,
             push.pair,
-            push.force,
+            push.force(),
             push.point,
             Vector::ZERO,
         );
@@ -263,20 +507,29 @@ fn ground_at(
     context: &StepContext<'_>,
     queries: &QueryPipeline<'_>,
 ) -> Option<Ground> {
-    let reach = shape.reach();
-    let aabb = Aabb::new(
-        centre_ws - Vector::splat(reach),
-        centre_ws + Vector::splat(reach),
-    );
+    let aabb = shape.aabb(centre_ws);
     let mut best: Option<(ContactFrame, ColliderHandle)> = None;
-    for (handle, collider) in queries.intersect_aabb_conservative(aabb) {
+    let consider = |best: &mut Option<_>, handle: ColliderHandle, collider: &Collider| {
         let pose = query::collider_pose_ws(collider, queries.bodies);
-        let Some(frame) = query::contact_with(handle, collider, &pose, centre_ws, axle_ws, shape)
-        else {
-            continue;
-        };
-        if best.as_ref().is_none_or(|(b, _)| query::deeper(&frame, b)) {
-            best = Some((frame, handle));
+        if let Some(frame) = query::contact_with(handle, collider, &pose, centre_ws, axle_ws, shape)
+            && best.as_ref().is_none_or(|(b, _)| query::deeper(&frame, b))
+        {
+            *best = Some((frame, handle));
+        }
+    };
+    for (handle, collider) in queries.intersect_aabb_conservative(aabb) {
+        consider(&mut best, handle, collider);
+    }
+    if best.is_none() {
+        // A world not yet stepped (or a vehicle just moved over new
+        // ground) has colliders the broad phase does not hold yet: without
+        // this, a car spawned on the ground spends its first step in the
+        // air, its wheels spun up by the drive.
+        for (handle, _) in query::soils_near(context.soils, queries.colliders, queries.bodies, aabb)
+        {
+            if let Some(collider) = queries.colliders.get(handle) {
+                consider(&mut best, handle, collider);
+            }
         }
     }
     let (frame, handle) = best?;
@@ -288,6 +541,18 @@ fn ground_at(
         friction: collider.friction(),
         body: collider.parent(),
     })
+}
+
+/// The soil's stiffness and rate resistance \[N/m, N s/m\] at the sinkage
+/// `e` was evaluated at, for a wheel sinking (`plastic`, with the rate) or
+/// placed quasi-statically.
+fn bearing_law(e: &super::evaluate::Evaluation, plastic: bool) -> (f32, f32) {
+    let (stiffness, rate_damping) = match e.soil.bearing {
+        Bearing::Plastic(p) if plastic => (p.stiffness, p.rate_damping),
+        Bearing::Plastic(p) => (p.stiffness, 0.0),
+        Bearing::Elastic(_) => (e.soil.tangent_stiffness, 0.0),
+    };
+    (stiffness.max(0.0) as f32, rate_damping.max(0.0) as f32)
 }
 
 /// One wheel's ground and suspension: where it touches and what its
@@ -335,6 +600,8 @@ fn suspend(
         wheel.telemetry = RaycastWheelTelemetry {
             suspension_length: l_free,
             spin,
+            hub_ws: top_ws + direction_ws * l_free,
+            axle_ws,
             ..RaycastWheelTelemetry::default()
         };
         None
@@ -383,9 +650,9 @@ fn suspend(
     let floor = context.settings.slip_speed_floor;
     // The suspension's length where it carries what the ground bears, and
     // the bounds of the rows along the ground.
-    let (l, l_start, evaluation, bounds) = match ground.model {
+    let (l, l_start, evaluation, traction, bounds, soil_stiffness) = match ground.model {
         Some(model) => {
-            let evaluate_at = |sinkage: f32| {
+            let evaluate_with = |kinematics: Kinematics, sinkage: f32| {
                 evaluate(&Inputs {
                     model: &model,
                     geometry: &wheel.geometry,
@@ -398,6 +665,7 @@ fn suspend(
                     gravity: context.gravity,
                 })
             };
+            let evaluate_at = |sinkage: f32| evaluate_with(kinematics, sinkage);
             // Newton on spring(l) = cos F(z), z = (l - l_touch) cos and
             // F(z) = F_n(z_e) + k (z - z_e) + c (z - z_prev) / h, from the
             // sinkage z_e the law was evaluated at: with the law's upper
@@ -407,12 +675,7 @@ fn suspend(
                     // Placing a wheel is quasi-static: no rate in the suspension.
                     let damping = if plastic { s.damping } else { 0.0 };
                     let z_e = e.sinkage;
-                    let (stiffness, rate_damping) = match e.soil.bearing {
-                        Bearing::Plastic(p) if plastic => (p.stiffness, p.rate_damping),
-                        Bearing::Plastic(p) => (p.stiffness, 0.0),
-                        Bearing::Elastic(_) => (e.soil.tangent_stiffness, 0.0),
-                    };
-                    let (k, c) = (stiffness.max(0.0) as f32, rate_damping.max(0.0) as f32);
+                    let (k, c) = bearing_law(e, plastic);
                     let k_soil = k + c / h;
                     let offset = e.soil.desired.normal.max(0.0) as f32 - k * z_e - c * z_prev / h;
                     let numerator = s.stiffness * s.rest_length + damping * l_prev / h
@@ -448,38 +711,105 @@ fn suspend(
                 Bearing::Elastic(_) => 1.0,
             };
             let sinking = newton(&e, z_prev, l_start, true);
-            let sinkage = if sinking < z_prev {
-                z_prev + rise_rate * (sinking - z_prev)
+            // A soil that yields gives under more load at its stiffness and
+            // rate resistance; one that holds is rigid to the chassis.
+            let (sinkage, soil_stiffness) = if sinking < z_prev {
+                (z_prev + rise_rate * (sinking - z_prev), f32::INFINITY)
             } else {
-                sinking
+                let (k, c) = bearing_law(&e, true);
+                (sinking, k + c / h)
             };
             let l = (l_touch + sinkage / cos)
                 .clamp(l_touch.max(l_min), l_max)
                 .min(l_touch + r / cos);
             let d = &e.soil.desired;
             let hold = kinematics.rest(floor);
-            let lateral = (e.soil.lateral.abs() as f32).max(hold * e.soil.lateral_capacity as f32);
-            let bounds = [
-                d.traction.abs() as f32,
-                d.compaction.abs() as f32,
-                d.residual_torque as f32,
-                lateral,
-            ];
-            (l, l_start, Some(e), bounds)
+            let capacity = e.soil.lateral_capacity as f32;
+            let lateral = (e.soil.lateral.abs() as f32).max(hold * capacity);
+            // The traction's slope from a second evaluation, the slip
+            // velocity moved away from zero slip by the rim.
+            let slip_velocity = -kinematics.u_traction;
+            let signed = |w: f32, traction: f64| w.signum() * traction.abs() as f32;
+            let speed = kinematics
+                .u_forward
+                .abs()
+                .max(kinematics.rim_speed().abs())
+                .max(floor);
+            let force = signed(slip_velocity, d.traction);
+            let near = |c: &TractionSlope| {
+                c.soil == frame.soil
+                    && (c.slip - e.slip.ratio).abs() <= SLOPE_REUSE_SLIP
+                    && (c.sinkage - z_prev).abs() <= SLOPE_REUSE_SINKAGE * c.sinkage
+            };
+            let per_slip = match wheel.traction_slope.filter(near) {
+                Some(cached) => cached.per_slip,
+                None => {
+                    let dw =
+                        TRACTION_SLOPE_STEP * speed * if slip_velocity < 0.0 { -1.0 } else { 1.0 };
+                    let moved = Kinematics {
+                        u_traction: kinematics.u_traction - dw,
+                        spin: kinematics.spin + dw / r,
+                        ..kinematics
+                    };
+                    let per_slip = evaluate_with(moved, z_prev).map_or(0.0, |m| {
+                        ((signed(slip_velocity + dw, m.soil.desired.traction) - force) / dw * speed)
+                            .max(0.0)
+                    });
+                    wheel.traction_slope = Some(TractionSlope {
+                        per_slip,
+                        slip: e.slip.ratio,
+                        sinkage: z_prev,
+                        soil: frame.soil,
+                    });
+                    per_slip
+                }
+            };
+            let slope = per_slip / speed;
+            let traction = TractionLaw {
+                slip_velocity,
+                force,
+                slope,
+                capacity,
+            };
+            let bounds = [d.compaction.abs() as f32, d.residual_torque as f32, lateral];
+            (l, l_start, Some(e), traction, bounds, soil_stiffness)
         }
-        None => (l_touch.clamp(l_min, l_max), l_prev, None, [0.0; 4]),
+        None => (
+            l_touch.clamp(l_min, l_max),
+            l_prev,
+            None,
+            TractionLaw {
+                slip_velocity: 0.0,
+                force: 0.0,
+                slope: f32::INFINITY,
+                capacity: 0.0,
+            },
+            [0.0; 3],
+            f32::INFINITY,
+        ),
     };
     let suspension_force =
         (s.stiffness * (s.rest_length - l) - s.damping * (l - l_start) / h).clamp(0.0, s.max_force);
     let normal = suspension_force / cos;
-    let bounds = match evaluation {
-        Some(_) => bounds,
-        None => {
-            let friction = ground.friction * normal;
-            [friction, 0.0, 0.0, friction]
-        }
+    let friction = evaluation.is_none().then_some(ground.friction);
+    // The suspension's force against the chassis' motion along the
+    // normal over the step: its spring and damper in series with the soil.
+    let suspension_stiffness = s.stiffness + s.damping / h;
+    let stack = 1.0 / (1.0 / suspension_stiffness + 1.0 / soil_stiffness);
+    let normal_row = NormalRow {
+        start: normal,
+        force: normal,
+        stiffness: stack / (cos * cos),
+        base: 0.0,
+        slope: 0.0,
+        max: s.max_force / cos,
+        friction,
     };
-    if !normal.is_finite() || !spin.is_finite() || !l.is_finite() {
+    if !normal.is_finite()
+        || !spin.is_finite()
+        || !l.is_finite()
+        || !normal_row.stiffness.is_finite()
+    {
         return airborne(wheel, 0.0);
     }
     Some(Touch {
@@ -487,92 +817,123 @@ fn suspend(
         ground_body: ground.body,
         soil: ground.model.is_some(),
         evaluation,
+        traction,
         bounds,
-        normal,
-        suspension_force,
+        normal: normal_row,
+        cos,
+        suspension_stiffness,
+        soil_stiffness,
         spin,
+        top_ws,
+        direction_ws,
+        axle_ws,
         l,
         sinkage: ((l - l_touch) * cos).clamp(0.0, r),
-        max_normal: s.max_force / cos,
     })
 }
 
-/// One wheel's rows, on the chassis as it would move under every wheel's
-/// normal force, the user's forces and gravity; the force it puts on the
-/// chassis.
-fn roll(
-    wheel: &mut RaycastWheel,
+/// A touching wheel's rows on `chassis` over a step of `h`, none of them
+/// holding anything yet but the normal force.
+fn rows(
+    wheel: &RaycastWheel,
     touch: &Touch,
     chassis_handle: RigidBodyHandle,
     chassis: &Chassis,
-    context: &StepContext<'_>,
     bodies: &RigidBodySet,
+    h: f32,
 ) -> Push {
-    let h = context.dt;
-    let floor = context.settings.slip_speed_floor;
-    let r = wheel.geometry.radius() as f32;
-    let inertia = wheel.inertia;
-    let Touch {
-        frame,
-        ground_body,
-        soil,
-        evaluation,
-        bounds,
-        normal,
-        suspension_force,
-        mut spin,
-        l,
-        sinkage,
-        max_normal,
-    } = *touch;
-    let ground_velocity = ground_body
+    let frame = touch.frame;
+    let [compaction_bound, residual_torque, lateral_bound] = touch.bounds;
+    let ground = touch
+        .ground_body
         .and_then(|b| bodies.get(b))
         .map_or(Vector::ZERO, |b| b.velocity_at_point(frame.point_ws));
-    let v_rows = chassis.predicted_velocity_at(frame.point_ws) - ground_velocity;
-    let [
-        traction_bound,
-        compaction_bound,
-        residual_torque,
-        lateral_bound,
-    ] = bounds;
-    // Traction: between the spin and the chassis at the contact point.
-    let u_forward = v_rows.dot(frame.forward_ws);
-    let inv_forward = chassis.inv_mass_along(frame.forward_ws, frame.point_ws);
-    let wheel_inv = r * r / inertia;
-    // The traction and the brake act on the same spin: solved together
-    // (projected Gauss-Seidel on the two rows), a braked wheel holds the
-    // chassis as a locked one, where one pass would let the traction spin
-    // the wheel back and the brake stop it after the chassis had slid.
-    let (mut traction, mut braking) = (0.0, 0.0);
-    for _ in 0..SPIN_ROW_ITERATIONS {
-        let braked = spin + h * braking / inertia;
-        traction = ((r * braked - u_forward) / (h * (inv_forward + wheel_inv)))
-            .clamp(-traction_bound, traction_bound);
-        let driven = spin - h * traction * r / inertia;
-        braking = stopping(driven, 1.0 / inertia, h, wheel.brake.max(0.0));
+    let row = |direction: Vector| Jacobian::new(chassis, direction, frame.point_ws, ground, h);
+    let (normal_row, forward_row) = (row(frame.normal_ws), row(frame.forward_ws));
+    // F = (F_start - S h v_free) / (1 + S h^2 J M^-1 J^T).
+    let mut normal = touch.normal;
+    let damping = 1.0 / (1.0 + normal.stiffness * h * normal_row.compliance);
+    normal.base = damping * normal.start;
+    normal.slope = damping * normal.stiffness * h;
+    let r = wheel.geometry.radius() as f32;
+    let compliance = h / wheel.inertia;
+    let total = forward_row.compliance + r * r * compliance;
+    let law = touch.traction;
+    Push {
+        pair: ForcePair {
+            wheel_body: chassis_handle,
+            terrain_body: touch.ground_body.unwrap_or(RigidBodyHandle::invalid()),
+        },
+        point: frame.point_ws,
+        normal_row,
+        forward_row,
+        lateral_row: row(frame.lateral_ws),
+        normal,
+        spin: SpinRows {
+            law,
+            traction: 0.0,
+            braking: 0.0,
+            torque: 0.0,
+            driven: touch.spin,
+            radius: r,
+            compliance,
+            stiffness: wheel.inertia / h,
+            gain: 1.0 / total,
+            damping: 1.0 / (1.0 + law.slope * total),
+            brake: wheel.brake.max(0.0),
+            residual_torque,
+        },
+        compaction: Stop {
+            force: 0.0,
+            bound: compaction_bound,
+        },
+        lateral: Stop {
+            force: 0.0,
+            bound: lateral_bound,
+        },
     }
-    spin += h * (braking - traction * r) / inertia;
-    // The residual torque on the spin; a braked wheel's (T_rr against its
-    // spin) turns it with its spin, as the body wheels' fixed row does.
-    let torque = if residual_torque * spin < 0.0 && (r * spin).abs() > floor {
-        -residual_torque
-    } else {
-        stopping(spin, 1.0 / inertia, h, residual_torque.abs())
-    };
-    spin += h * torque / inertia;
-    // Compaction against the chassis' motion, after the traction's.
-    let u_after = u_forward + h * traction * inv_forward;
-    let compaction = stopping(u_after, inv_forward, h, compaction_bound);
-    let inv_lateral = chassis.inv_mass_along(frame.lateral_ws, frame.point_ws);
-    let lateral = stopping(v_rows.dot(frame.lateral_ws), inv_lateral, h, lateral_bound);
-    let force = frame.normal_ws * normal
-        + frame.forward_ws * (traction + compaction)
-        + frame.lateral_ws * lateral;
-    let (force, spin) = if force.is_finite() && spin.is_finite() {
-        (force, spin)
-    } else {
-        (Vector::ZERO, 0.0)
-    };
+}
+
+/// Writes a wheel's state and telemetry from its solved rows; rows that
+/// came out non-finite apply nothing and stop the wheel.
+fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
+    let Touch {
+        frame,
+        soil,
+        evaluation,
+
+        bounds: [compaction_bound, residual_torque, _],
+        cos,
+        suspension_stiffness,
+        soil_stiffness,
+        top_ws,
+        direction_ws,
+        axle_ws,
+        l,
+        sinkage,
+        ..
+    } = *touch;
+    let rows = push.spin;
+    let spin = rows.spin_with(rows.traction, rows.braking, rows.torque);
+    if !push.force().is_finite() || !spin.is_finite() {
+        push.normal.force = 0.0;
+        push.spin.traction = 0.0;
+        push.compaction.force = 0.0;
+        push.lateral.force = 0.0;
+    }
+    // What the chassis' motion added to the normal force compressed the
+    // suspension and sank the wheel, in proportion to their compliances.
+    let row = push.normal;
+    let (normal, lateral_bound, law) = (row.force, push.lateral.bound, push.spin.law);
+    let added = normal - row.start;
+    let s = wheel.suspension;
+    let l = (l - added * cos / suspension_stiffness)
+        .clamp(s.rest_length - s.travel, s.rest_length + s.travel);
+    let sinkage = (sinkage + added / soil_stiffness).clamp(0.0, rows.radius);
+    let suspension_force = normal * cos;
+    let spin = if spin.is_finite() { spin } else { 0.0 };
+    let (traction, torque) = (push.spin.traction, push.spin.torque);
+    let (compaction, lateral) = (push.compaction.force, push.lateral.force);
     wheel.spin = spin;
     wheel.suspension_length = l;
     wheel.sinkage = soil.then_some(sinkage);
@@ -590,11 +951,11 @@ fn roll(
     let mut components = [ComponentTelemetry::default(); 5];
     components[ReactionComponent::Normal as usize] = ComponentTelemetry {
         lower: 0.0,
-        upper: max_normal,
+        upper: row.max,
         ..component(want(|d| d.normal.max(0.0), normal), normal, normal)
     };
     components[ReactionComponent::Traction as usize] =
-        component(want(|d| d.traction, traction), traction_bound, traction);
+        component(want(|d| d.traction, traction), law.capacity, traction);
     components[ReactionComponent::Compaction as usize] =
         component(want(|d| d.compaction, 0.0), compaction_bound, -compaction);
     components[ReactionComponent::ResidualTorque as usize] =
@@ -617,31 +978,13 @@ fn roll(
             mobility_number: evaluation.and_then(|e| e.soil.mobility_number.map(|b| b as f32)),
             // The suspension held at the axle's depth carries more than
             // the soil's law there.
-            clamped: soil && sinkage >= r,
+            clamped: soil && sinkage >= rows.radius,
             components,
         },
         suspension_length: l,
         suspension_force,
         spin,
+        hub_ws: top_ws + direction_ws * l,
+        axle_ws,
     };
-    Push {
-        pair: ForcePair {
-            wheel_body: chassis_handle,
-            terrain_body: ground_body.unwrap_or(RigidBodyHandle::invalid()),
-        },
-        force,
-        point: frame.point_ws,
-        stops: [
-            Stop {
-                direction: frame.forward_ws,
-                force: compaction,
-                bound: compaction_bound,
-            },
-            Stop {
-                direction: frame.lateral_ws,
-                force: lateral,
-                bound: lateral_bound,
-            },
-        ],
-    }
 }
