@@ -4,12 +4,14 @@
 //! ```text
 //! cargo run --release --example rover                      # interactive
 //! cargo run --release --example rover -- --headless --seconds 40
+//! cargo run --release --example rover -- --headless --vehicle raycast
 //! cargo run --release --example rover -- --screenshot shot.png --frames 120
 //! ```
 //!
 //! Keys: W/S or Up/Down throttle, A/D or Left/Right steer (skid steering),
-//! M cycles the soil model, E toggles implicit/explicit, R resets. Drag
-//! with the left mouse button to orbit the camera, scroll to zoom.
+//! M cycles the soil model, E toggles implicit/explicit, V swaps the rover
+//! for its ray-cast twin and back, R resets. Drag with the left mouse
+//! button to orbit the camera, scroll to zoom.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,9 +21,10 @@ use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::Velocity;
 use bevy_terramech::{
-    ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechDebugPlugin,
+    ModelKind, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
+    TerramechDebugPlugin,
 };
-use clap::Parser;
+use clap::{Parser, ValueEnum};
 use rapier_terramech::ApplicationMode;
 use rover_demo::*;
 use terramech::Decomposition;
@@ -52,6 +55,18 @@ struct Args {
     /// Frames before the screenshot, >= 1.
     #[arg(long, default_value_t = 120)]
     frames: u32,
+    /// The rover's wheels: bodies on joints, or its ray-cast twin (same
+    /// masses, wheels and motors).
+    #[arg(long, value_enum, default_value = "body")]
+    vehicle: VehicleArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum VehicleArg {
+    /// Wheel bodies on revolute joints.
+    Body,
+    /// Ray-cast wheels.
+    Raycast,
 }
 
 fn main() -> ExitCode {
@@ -78,8 +93,15 @@ fn main() -> ExitCode {
         Ok(h) => h,
         Err(e) => return fail(PROGRAM, e),
     };
+    let setup = RoverSetup {
+        vehicle: match args.vehicle {
+            VehicleArg::Body => Vehicle::BodyWheels,
+            VehicleArg::Raycast => Vehicle::Raycast,
+        },
+        ..RoverSetup::default()
+    };
     if args.headless {
-        headless(heightmap, args.seconds)
+        headless(setup, heightmap, args.seconds)
     } else if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
         // Bevy is built for X11 only (Wayland needs system headers): without
         // DISPLAY, winit would panic when the window opens.
@@ -88,7 +110,7 @@ fn main() -> ExitCode {
             "no display (DISPLAY is not set): run with --headless for the scripted course, or under xvfb-run -a to render",
         )
     } else {
-        interactive(heightmap, args.screenshot, args.frames)
+        interactive(setup, heightmap, args.screenshot, args.frames)
     }
 }
 
@@ -112,8 +134,8 @@ fn script(t: f32) -> Drive {
     Drive { throttle, steer }
 }
 
-fn headless(heightmap: Heightmap, seconds: f32) -> ExitCode {
-    let Some(mut app) = headless_app(RoverSetup::default(), heightmap, DT) else {
+fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
+    let Some(mut app) = headless_app(setup, heightmap, DT) else {
         eprintln!("{PROGRAM}: the soil assets did not load");
         return ExitCode::from(1);
     };
@@ -164,7 +186,12 @@ struct Orbit {
     distance: f32,
 }
 
-fn interactive(heightmap: Heightmap, screenshot: Option<PathBuf>, frames: u32) -> ExitCode {
+fn interactive(
+    setup: RoverSetup,
+    heightmap: Heightmap,
+    screenshot: Option<PathBuf>,
+    frames: u32,
+) -> ExitCode {
     let mut app = App::new();
     app.add_plugins(DefaultPlugins.set(asset_plugin()).set(WindowPlugin {
         primary_window: Some(Window {
@@ -175,7 +202,7 @@ fn interactive(heightmap: Heightmap, screenshot: Option<PathBuf>, frames: u32) -
         ..WindowPlugin::default()
     }))
     .add_plugins(TerramechDebugPlugin::default())
-    .insert_resource(RoverSetup::default())
+    .insert_resource(setup)
     .insert_resource(Terrain(heightmap))
     .insert_resource(Orbit {
         yaw: -2.4,
@@ -192,6 +219,7 @@ fn interactive(heightmap: Heightmap, screenshot: Option<PathBuf>, frames: u32) -
             hud,
             switch_keys,
             attach_rover_meshes,
+            place_raycast_wheels,
         ),
     );
     add_rover_physics(&mut app, DT);
@@ -271,7 +299,7 @@ fn attach_rover_meshes(
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
     chassis: Query<Entity, Added<RoverChassis>>,
-    wheels: Query<Entity, Added<SoilWheel>>,
+    wheels: Query<Entity, Or<(Added<SoilWheel>, Added<RaycastWheelAngle>)>>,
 ) {
     let spec = RoverSpec::default();
     for entity in &chassis {
@@ -350,7 +378,13 @@ fn switch_keys(
             wheel.mode = setup.mode;
         }
     }
-    if keys.just_pressed(KeyCode::KeyR) {
+    if keys.just_pressed(KeyCode::KeyV) {
+        setup.vehicle = match setup.vehicle {
+            Vehicle::BodyWheels => Vehicle::Raycast,
+            Vehicle::Raycast => Vehicle::BodyWheels,
+        };
+    }
+    if keys.just_pressed(KeyCode::KeyR) || keys.just_pressed(KeyCode::KeyV) {
         respawn_rover(&mut commands, rover.iter(), &mut pending);
     }
 }
@@ -386,6 +420,7 @@ fn hud(
     pending: Res<PendingRover>,
     chassis: Query<(&Velocity, &Transform), With<RoverChassis>>,
     wheels: Query<(&RoverWheel, &SoilWheelTelemetry)>,
+    vehicles: Query<&SoilVehicleTelemetry>,
     mut text: Query<&mut Text, With<Hud>>,
 ) {
     let Ok(mut text) = text.single_mut() else {
@@ -399,12 +434,13 @@ fn hud(
         ModelKind::ConeIndex(Decomposition::ForceEquivalent) => "cone index (force-eq.)",
         ModelKind::ConeIndex(Decomposition::TorqueEquivalent) => "cone index (torque-eq.)",
     };
-    let mode = match setup.mode {
-        ApplicationMode::Implicit => "implicit",
-        ApplicationMode::Explicit { .. } => "explicit",
+    let (vehicle, mode) = match (setup.vehicle, setup.mode) {
+        (Vehicle::Raycast, _) => ("ray-cast twin", "implicit"),
+        (Vehicle::BodyWheels, ApplicationMode::Implicit) => ("wheel bodies", "implicit"),
+        (Vehicle::BodyWheels, ApplicationMode::Explicit { .. }) => ("wheel bodies", "explicit"),
     };
     let mut s = format!(
-        "speed {speed:5.2} m/s   at ({:.1}, {:.1}) m, height {:.1} m   throttle {:.1} steer {:.1}{}\nmodel {model} [M]   {mode} [E]   reset [R]\n",
+        "speed {speed:5.2} m/s   at ({:.1}, {:.1}) m, height {:.1} m   throttle {:.1} steer {:.1}{}\n{vehicle} [V]   model {model} [M]   {mode} [E]   reset [R]\n",
         position.x,
         position.z,
         position.y,
@@ -417,11 +453,16 @@ fn hud(
         },
     );
     s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil\n");
-    let mut rows: Vec<_> = wheels.iter().collect();
-    rows.sort_by_key(|(w, _)| w.0);
+    let mut rows: Vec<(usize, &rapier_terramech::WheelTelemetry)> =
+        wheels.iter().map(|(w, t)| (w.0, &t.0)).collect();
+    rows.extend(
+        vehicles
+            .iter()
+            .flat_map(|v| v.0.iter().map(|t| &t.wheel).enumerate()),
+    );
+    rows.sort_by_key(|(w, _)| *w);
     for (w, t) in rows {
-        let t = &t.0;
-        let name = ["FL", "FR", "RL", "RR"][w.0.min(3)];
+        let name = ["FL", "FR", "RL", "RR"][w.min(3)];
         let c = &t.components;
         s.push_str(&format!(
             "{name}    {:5.2}  {:5.1} mm  {:7.0}  {:7.0}  {:7.0}   {}\n",

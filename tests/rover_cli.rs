@@ -11,21 +11,34 @@ fn run(args: &[&str]) -> Output {
 
 #[test]
 fn headless_course_prints_its_json_line() {
-    let out = run(&["--headless", "--seconds", "12"]);
+    let mut distances = Vec::new();
+    for vehicle in ["body", "raycast"] {
+        let out = run(&["--headless", "--seconds", "12", "--vehicle", vehicle]);
+        assert!(
+            out.status.success(),
+            "{vehicle}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json = common::last_json_line(&out);
+        common::assert_fields(
+            &json,
+            &["distance_m", "max_sinkage_m", "mean_slip", "steps"],
+            &["finite", "upright"],
+        );
+        // Exit 0 means a finite run that stayed upright.
+        assert_eq!(json["finite"], true, "{vehicle}");
+        assert_eq!(json["upright"], true, "{vehicle}");
+        distances.push(json["distance_m"].as_f64().unwrap());
+    }
+    // The ray-cast twin has the rover's masses, wheels and motors: it drives
+    // the same course about as far.
+    let [body, raycast] = distances[..] else {
+        unreachable!()
+    };
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        (raycast - body).abs() < 0.1 * body,
+        "the ray-cast twin drove {raycast} m, the rover {body} m"
     );
-    let json = common::last_json_line(&out);
-    common::assert_fields(
-        &json,
-        &["distance_m", "max_sinkage_m", "mean_slip", "steps"],
-        &["finite", "upright"],
-    );
-    // Exit 0 means a finite run that stayed upright.
-    assert_eq!(json["finite"], true);
-    assert_eq!(json["upright"], true);
 }
 
 #[test]
@@ -51,6 +64,7 @@ fn bad_flags_exit_2() {
         &[
             (&["--headless", "--seconds", "-1"], "--seconds"),
             (&["--frames", "0"], "--frames"),
+            (&["--vehicle", "boat"], "boat"),
             (&["--bogus"], "--bogus"),
         ],
     );

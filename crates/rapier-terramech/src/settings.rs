@@ -26,6 +26,10 @@ pub const MAX_SPLIT_STEPS: u32 = 64;
 /// so with Rapier's default 4 substeps at 16 ms a fast-spinning wheel's
 /// traction row turns with the rim and the traction is wrong (it can flip
 /// sign). Each strategy below keeps the row at the step-start pose.
+///
+/// The strategy is for body wheels: a world without any (ray-cast vehicles
+/// only, whose rows are not joints) takes one Rapier step at the caller's
+/// parameters whatever the strategy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SteppingStrategy {
     /// Step Rapier `steps` times at dt / `steps` with one solver substep

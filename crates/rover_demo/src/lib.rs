@@ -1,13 +1,18 @@
 //! The rover demo's world in Bevy: a heightfield terrain from a heightmap
 //! image with a firm and a loose soil region and a 15 degree ramp, and the
-//! four-wheel rover of [`RoverSpec`] driven by wheel torques. Shared by the
-//! `rover` and `soak` examples and the headless rover tests. Bevy is y up; the
-//! rover starts heading +x.
+//! four-wheel rover of [`RoverSpec`] driven by wheel torques, on wheel
+//! bodies or as its ray-cast twin ([`Vehicle`]). Shared by the `rover` and
+//! `soak` examples and the headless rover tests. Bevy is y up; the rover
+//! starts heading +x.
 
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
-use bevy_terramech::{ModelKind, SoilCollider, SoilWheel, SoilWheelTelemetry, TerramechState};
-use rapier_terramech::{ApplicationMode, Regularization};
+use bevy_terramech::{
+    ModelKind, SoilCollider, SoilVehicle, SoilVehicleControls, SoilVehicleTelemetry, SoilWheel,
+    SoilWheelTelemetry, TerramechState, WheelControls,
+};
+use rapier_terramech::{ApplicationMode, Regularization, WheelTelemetry};
+use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
 
 pub use testbed::rover::{RoverSpec, motor, motor_torque};
 pub use testbed::terrain::{
@@ -131,7 +136,20 @@ impl Metrics {
     }
 }
 
-/// Where the rover starts and with which soil model and mode.
+/// How the rover's wheels are built.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Vehicle {
+    /// Wheel bodies on revolute joints, soil wheels of the plugin.
+    #[default]
+    BodyWheels,
+    /// The ray-cast twin: one chassis body of the same total mass on four
+    /// ray-cast wheels of the same size, spin inertia and motors, on stiff,
+    /// critically damped suspensions ([`RaycastTuning::TWIN`]).
+    Raycast,
+}
+
+/// Where the rover starts, on which wheels, and with which soil model and
+/// mode.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct RoverSetup {
     /// Start position of the chassis footprint (x, z) \[m\].
@@ -140,8 +158,10 @@ pub struct RoverSetup {
     pub heading: f32,
     /// The soils' model.
     pub model: ModelKind,
-    /// The wheels' application mode.
+    /// The wheel bodies' application mode (ray-cast wheels are implicit).
     pub mode: ApplicationMode,
+    /// The wheels.
+    pub vehicle: Vehicle,
 }
 
 impl Default for RoverSetup {
@@ -151,6 +171,7 @@ impl Default for RoverSetup {
             heading: 0.0,
             model: ModelKind::WongReece,
             mode: ApplicationMode::Implicit,
+            vehicle: Vehicle::BodyWheels,
         }
     }
 }
@@ -184,7 +205,8 @@ pub fn spawn_terrain(
 }
 
 /// Spawns the rover at `setup`'s start on `heightmap`; returns the chassis
-/// and the wheels (entities carrying bodies and colliders).
+/// and the wheels (entities carrying bodies and colliders, or the ray-cast
+/// twin's wheel visuals, children of its chassis).
 pub fn spawn_rover(
     commands: &mut Commands,
     heightmap: &Heightmap,
@@ -203,6 +225,9 @@ pub fn spawn_rover(
         .into_iter()
         .fold(f32::NEG_INFINITY, f32::max);
     let base = Vec3::new(setup.start.x, ground, setup.start.y);
+    if setup.vehicle == Vehicle::Raycast {
+        return spawn_raycast_rover(commands, &spec, base, rotation);
+    }
     let axle_height = spec.wheel_radius;
     let chassis_offset = Vec3::new(0.0, axle_height + 0.1, 0.0);
     let h = spec.chassis_half_extents;
@@ -261,8 +286,86 @@ pub fn spawn_rover(
     (chassis, wheels)
 }
 
+/// The ray-cast twin with its wheels touching `base`'s height on relaxed
+/// springs: the chassis (a [`SoilVehicle`] whose wheels' left is -z) and a
+/// visual for each wheel, placed by [`place_raycast_wheels`].
+fn spawn_raycast_rover(
+    commands: &mut Commands,
+    spec: &RoverSpec,
+    base: Vec3,
+    rotation: Quat,
+) -> (Entity, [Entity; 4]) {
+    let h = spec.chassis_half_extents;
+    let wheels = RaycastTuning::TWIN.wheels(spec, Vec3::Y, Vec3::NEG_Z);
+    let chassis = commands
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::cuboid(h.x, h.z, h.y),
+            ColliderMassProperties::Mass(raycast_chassis_mass(spec)),
+            Transform::from_translation(base + rotation * Vec3::Y * raycast_chassis_height(spec))
+                .with_rotation(rotation),
+            ExternalForce::default(),
+            Velocity::default(),
+            RoverChassis,
+            SoilVehicle::new(wheels.to_vec()),
+            SoilVehicleControls(vec![WheelControls::default(); 4]),
+        ))
+        .id();
+    let visuals = std::array::from_fn(|index| {
+        commands
+            .spawn((
+                Transform::default(),
+                Visibility::default(),
+                RoverWheel(index),
+                RaycastWheelAngle::default(),
+                ChildOf(chassis),
+            ))
+            .id()
+    });
+    (chassis, visuals)
+}
+
+/// A ray-cast wheel visual's turn about its axle \[rad\].
+#[derive(Component, Debug, Clone, Copy, Default)]
+pub struct RaycastWheelAngle(pub f32);
+
+/// Puts each ray-cast wheel's visual at its hub, turned by its spin, the
+/// cylinder (along y) laid along the axle (the chassis' z).
+pub fn place_raycast_wheels(
+    time: Res<Time>,
+    chassis: Query<(&Transform, &SoilVehicleTelemetry), With<RoverChassis>>,
+    mut wheels: Query<
+        (
+            &RoverWheel,
+            &ChildOf,
+            &mut Transform,
+            &mut RaycastWheelAngle,
+        ),
+        Without<RoverChassis>,
+    >,
+) {
+    for (wheel, parent, mut transform, mut angle) in &mut wheels {
+        let Ok((frame, telemetry)) = chassis.get(parent.parent()) else {
+            continue;
+        };
+        let Some(t) = telemetry.0.get(wheel.0) else {
+            continue;
+        };
+        angle.0 = (angle.0 + t.spin * time.delta_secs()) % std::f32::consts::TAU;
+        // The chassis' pose of the same physics step as the telemetry (its
+        // global transform is last frame's until the frame propagates).
+        let local = frame.compute_affine().inverse().transform_point3(t.hub_ws);
+        if local.is_finite() {
+            transform.translation = local;
+            transform.rotation = Quat::from_rotation_z(-angle.0)
+                * Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        }
+    }
+}
+
 /// The rover's bodies: the chassis and the wheel bodies (whose children
-/// carry the wheel colliders).
+/// carry the wheel colliders); a ray-cast twin's wheel visuals go with its
+/// chassis.
 pub type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
 
 /// Despawns the rover's bodies `rover`; a new rover is set down at
@@ -313,11 +416,35 @@ pub fn apply_drive(
     chassis_force.torque = -axle * total;
 }
 
+/// Applies the [`Drive`] to a ray-cast twin's wheels as [`apply_drive`]
+/// does to the wheel bodies: the [`motor`] law at each wheel's spin.
+pub fn apply_raycast_drive(
+    drive: Res<Drive>,
+    mut chassis: Query<
+        (&mut SoilVehicleControls, Option<&SoilVehicleTelemetry>),
+        With<RoverChassis>,
+    >,
+) {
+    let Ok((mut controls, telemetry)) = chassis.single_mut() else {
+        return;
+    };
+    let (throttle, steer) = (
+        drive.throttle.clamp(-1.0, 1.0),
+        drive.steer.clamp(-1.0, 1.0),
+    );
+    for (k, control) in controls.0.iter_mut().enumerate() {
+        let side = if k % 2 == 0 { -steer } else { steer };
+        let spin = telemetry.and_then(|t| t.0.get(k)).map_or(0.0, |t| t.spin);
+        control.engine_torque = motor_torque(throttle + side, spin);
+    }
+}
+
 /// Accumulates [`Metrics`] after each physics step.
 pub fn measure(
     mut metrics: ResMut<Metrics>,
     chassis: Query<(Entity, &Transform, &Velocity), With<RoverChassis>>,
     wheels: Query<&SoilWheelTelemetry>,
+    vehicles: Query<&SoilVehicleTelemetry>,
 ) {
     let Ok((entity, transform, velocity)) = chassis.single() else {
         return;
@@ -335,8 +462,9 @@ pub fn measure(
     metrics.last = Some((entity, p));
     metrics.steps += 1;
     metrics.max_speed = metrics.max_speed.max(velocity.linear.length());
-    for t in &wheels {
-        let t = &t.0;
+    let raycast = vehicles.iter().flat_map(|v| v.0.iter().map(|t| &t.wheel));
+    for t in wheels.iter().map(|t| &t.0).chain(raycast) {
+        let t: &WheelTelemetry = t;
         let normal = t
             .component(rapier_terramech::ReactionComponent::Normal)
             .applied;
@@ -399,7 +527,7 @@ pub fn add_rover_physics(app: &mut App, dt: f32) {
     .init_resource::<PendingRover>()
     .add_systems(
         FixedUpdate,
-        (set_down_rover, apply_drive).before(PhysicsSet::SyncBackend),
+        (set_down_rover, apply_drive, apply_raycast_drive).before(PhysicsSet::SyncBackend),
     )
     .add_systems(FixedUpdate, measure.after(PhysicsSet::Writeback));
 }

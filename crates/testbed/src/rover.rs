@@ -267,6 +267,41 @@ impl RaycastTuning {
     fn damping(&self, mass: f32) -> f32 {
         2.0 * self.damping_ratio * (self.stiffness * mass / 4.0).sqrt()
     }
+
+    /// The twin's four wheels on this suspension (front-left, front-right,
+    /// rear-left, rear-right) in a chassis frame whose x is forward, `up`
+    /// up and `left` to the left: hung 0.1 m below the chassis' centre at
+    /// the rover's wheel positions, axles along `left` (a positive spin
+    /// rolls forward), of the rover's size and the spin inertia of a
+    /// uniform disc of its wheel mass.
+    pub fn wheels(&self, spec: &RoverSpec, up: Vector, left: Vector) -> [RaycastWheelBuilder; 4] {
+        let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+        let damping = self.damping(raycast_chassis_mass(spec));
+        let inertia = 0.5 * spec.wheel_mass * spec.wheel_radius * spec.wheel_radius;
+        [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)].map(|(x, y)| {
+            RaycastWheelBuilder::new(
+                Vector::X * x + left * y - up * 0.1,
+                Suspension::new(RAYCAST_REST_LENGTH, self.stiffness, damping),
+                spec.wheel_radius,
+                spec.wheel_width,
+                inertia,
+            )
+            .direction(-up)
+            .axle(left)
+        })
+    }
+}
+
+/// The twin's chassis mass \[kg\]: the rover's chassis carrying its wheels.
+pub fn raycast_chassis_mass(spec: &RoverSpec) -> f32 {
+    spec.chassis_mass + 4.0 * spec.wheel_mass
+}
+
+/// The height of the twin's chassis centre over the ground its wheels touch
+/// on relaxed springs \[m\]: the wheel centres r above it, the connection
+/// points 0.1 m below the chassis' centre.
+pub fn raycast_chassis_height(spec: &RoverSpec) -> f32 {
+    spec.wheel_radius + RAYCAST_REST_LENGTH + 0.1
 }
 
 /// The twins' suspension rest length \[m\].
@@ -284,38 +319,19 @@ impl RaycastRover {
         colliders: &mut ColliderSet,
         plugin: &mut Terramech,
     ) -> Self {
-        let total = spec.chassis_mass + 4.0 * spec.wheel_mass;
-        // The wheels touch the ground on relaxed springs, their centres r
-        // above it; the connection points are 0.1 m below the chassis'
-        // centre.
-        let chassis_height = spec.wheel_radius + RAYCAST_REST_LENGTH + 0.1;
         let chassis = bodies.insert(
             RigidBodyBuilder::dynamic()
-                .pose(pose * Pose::from_translation(Vector::new(0.0, 0.0, chassis_height))),
+                .pose(pose * Pose::from_translation(Vector::Z * raycast_chassis_height(spec))),
         );
         let h = spec.chassis_half_extents;
         colliders.insert_with_parent(
-            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(total),
+            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(raycast_chassis_mass(spec)),
             chassis,
             bodies,
         );
-        let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
-        let damping = tuning.damping(total);
-        let inertia = 0.5 * spec.wheel_mass * spec.wheel_radius * spec.wheel_radius;
-        let wheels = [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
-            .map(|(x, y)| {
-                RaycastWheelBuilder::new(
-                    Vector::new(x, y, -0.1),
-                    Suspension::new(RAYCAST_REST_LENGTH, tuning.stiffness, damping),
-                    spec.wheel_radius,
-                    spec.wheel_width,
-                    inertia,
-                )
-                .direction(-Vector::Z)
-                .axle(Vector::Y)
-                .build()
-                .expect("the twin's wheel parameters are valid")
-            })
+        let wheels = tuning
+            .wheels(spec, Vector::Z, Vector::Y)
+            .map(|w| w.build().expect("the twin's wheel parameters are valid"))
             .to_vec();
         let vehicle = plugin.vehicles.insert(SoilVehicle::new(chassis, wheels));
         Self { chassis, vehicle }
@@ -353,11 +369,10 @@ impl RapierRaycastRover {
         bodies: &mut RigidBodySet,
         colliders: &mut ColliderSet,
     ) -> Self {
-        let total = spec.chassis_mass + 4.0 * spec.wheel_mass;
-        let chassis_height = spec.wheel_radius + RAYCAST_REST_LENGTH + 0.1;
+        let total = raycast_chassis_mass(spec);
         let chassis = bodies.insert(
             RigidBodyBuilder::dynamic()
-                .pose(pose * Pose::from_translation(Vector::new(0.0, 0.0, chassis_height))),
+                .pose(pose * Pose::from_translation(Vector::Z * raycast_chassis_height(spec))),
         );
         let h = spec.chassis_half_extents;
         colliders.insert_with_parent(
