@@ -293,13 +293,17 @@ fn spawn_scene(
     }
 }
 
+/// A wheel just spawned: a wheel body's collider, or a ray-cast wheel's
+/// visual.
+type NewWheel = Or<(Added<SoilWheel>, Added<RaycastWheelAngle>)>;
+
 /// Gives the rover's chassis and wheels meshes when they are spawned.
 fn attach_rover_meshes(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
     chassis: Query<Entity, Added<RoverChassis>>,
-    wheels: Query<Entity, Or<(Added<SoilWheel>, Added<RaycastWheelAngle>)>>,
+    wheels: Query<Entity, NewWheel>,
 ) {
     let spec = RoverSpec::default();
     for entity in &chassis {
