@@ -26,14 +26,14 @@ const MIN_LINEARISATION_SINKAGE: f32 = 1e-4;
 
 /// The most projected Gauss-Seidel passes over a vehicle's rows, all its
 /// wheels together: a parked car's rows share its weight on a slope as the
-/// wheels' capacities allow, where one pass left it creeping (8 passes let
-/// the test car creep 2.6 mm in 5 s on a 15 degree side slope, 16 held it
-/// to 0.03 mm).
+/// wheels' capacities allow, where one pass left it creeping.
 const MAX_ROW_PASSES: usize = 32;
 
 /// The passes stop once no row's force changes by more than this fraction
-/// of the vehicle's normal force in one.
-const ROW_TOLERANCE: f32 = 1e-5;
+/// of the vehicle's normal force in one: the test car parked across a 15
+/// degree slope crept 0.08 mm in 5 s at 1e-4 and 1.8 mm at 1e-3, which
+/// cost 12% less in `rover_bench`.
+const ROW_TOLERANCE: f32 = 1e-4;
 
 /// Projected Gauss-Seidel iterations over a wheel's rows on its spin
 /// (traction, brake, residual torque) in each pass: they settle to 1e-3 of
