@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --example soak -- --minutes 60
+//! cargo run --release --example soak -- --minutes 60 --vehicle raycast
 //! ```
 
 use std::process::ExitCode;
@@ -10,7 +11,7 @@ use std::time::Instant;
 
 use bevy::ecs::system::RunSystemOnce;
 use bevy::prelude::*;
-use clap::Parser;
+use clap::{Parser, ValueEnum};
 use rover_demo::*;
 use testbed::{fail, parse_args};
 
@@ -45,6 +46,17 @@ struct Args {
     /// Seed of the random commands.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The rover's wheels: bodies on joints, or its ray-cast twin.
+    #[arg(long, value_enum, default_value = "body")]
+    vehicle: VehicleArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum VehicleArg {
+    /// Wheel bodies on revolute joints.
+    Body,
+    /// Ray-cast wheels.
+    Raycast,
 }
 
 /// xorshift64*: reproducible commands without a dependency.
@@ -83,7 +95,14 @@ fn main() -> ExitCode {
         Err(e) => return fail(PROGRAM, e),
     };
     let start = Instant::now();
-    let Some(mut app) = headless_app(RoverSetup::default(), heightmap, DT) else {
+    let setup = RoverSetup {
+        vehicle: match args.vehicle {
+            VehicleArg::Body => Vehicle::BodyWheels,
+            VehicleArg::Raycast => Vehicle::Raycast,
+        },
+        ..RoverSetup::default()
+    };
+    let Some(mut app) = headless_app(setup, heightmap, DT) else {
         eprintln!("{PROGRAM}: the soil assets did not load");
         return ExitCode::from(1);
     };

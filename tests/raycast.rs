@@ -22,6 +22,12 @@ const REST_LENGTH: f32 = 0.3;
 
 impl RaycastRig {
     fn new(model: Model, dt: f32) -> Self {
+        Self::free_sideways(model, dt, false)
+    }
+
+    /// The rig, its chassis also free to move sideways (along y) if
+    /// `sideways`.
+    fn free_sideways(model: Model, dt: f32, sideways: bool) -> Self {
         let (mut world, _) = SoilWorld::on_soil_box(Some(model), dt, Rotation::IDENTITY);
         let z0 = model.sinkage_for_load(&Wheel::paper(), LOAD, 0.0).unwrap() as f32;
         let compression = MASS * G / STIFFNESS;
@@ -32,7 +38,7 @@ impl RaycastRig {
                     0.0,
                     RADIUS - z0 + REST_LENGTH - compression,
                 ))
-                .enabled_translations(true, false, true)
+                .enabled_translations(true, sideways, true)
                 .enabled_rotations(false, false, false)
                 .can_sleep(false)
                 .additional_mass_properties(MassProperties::new(Vector::ZERO, MASS, Vector::ONE)),
@@ -120,6 +126,72 @@ fn the_papers_wheel_as_a_raycast_wheel_reaches_the_predicted_steady_state() {
             }
         }
     }
+}
+
+/// Driven forward on LETE sand at section 4.2's steady state (T_max 150 N m
+/// against a 150 N pull) with a steady sideways pull F on its chassis, the
+/// single ray-cast wheel drifts at the side slip angle where
+/// the model's lateral force balances the pull: tan(beta) = v_y / v_x of
+/// the chassis against the root of F_y(beta) = -F at the wheel's slip and
+/// sinkage, both read from the bodies and the springs (sinkage = r + the
+/// spring's length under the load - the hub's height).
+#[test]
+fn pulled_sideways_a_raycast_wheel_drifts_at_the_models_slip_angle() {
+    let model = Model::from(Preset::LeteSand);
+    let Model::WongReece(soil) = model else {
+        unreachable!()
+    };
+    let dt = 1.0 / 60.0;
+    let mut rig = RaycastRig::free_sideways(model, dt, true);
+    let pull = 150.0;
+    let actuation = Actuation::paper(150.0).unwrap();
+    for _ in 0..(30.0 / dt) as usize {
+        let torque = actuation.torque(f64::from(rig.spin())) as f32;
+        rig.world.physics.bodies[rig.chassis].reset_forces(false);
+        rig.world.physics.bodies[rig.chassis].add_force(Vector::new(-150.0, pull, 0.0), true);
+        let plugin = rig.world.plugin.as_mut().unwrap();
+        plugin.vehicles.get_mut(rig.vehicle).unwrap().wheels[0].engine_torque = torque;
+        plugin.step_world(&mut rig.world.physics, &(), &());
+    }
+    let body = &rig.world.physics.bodies[rig.chassis];
+    let (v, height) = (body.linvel(), body.translation().z);
+    let spin = rig.spin();
+    let slip = f64::from(1.0 - v.x / (RADIUS * spin));
+    let spring = REST_LENGTH - MASS * G / STIFFNESS;
+    let sinkage = f64::from(RADIUS + spring - height);
+    let wheel = Wheel::paper();
+    let lateral = |tan: f64| {
+        soil.resultants_with_side_slip(
+            &wheel,
+            sinkage,
+            slip,
+            terramech::SideSlip {
+                tan_angle: tan,
+                gravity: f64::from(G),
+            },
+        )
+        .fy()
+    };
+    // F_y falls with tan(beta) from 0: bisect F_y + pull = 0.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    assert!(
+        lateral(hi) + f64::from(pull) < 0.0,
+        "the pull is more than the soil holds"
+    );
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if lateral(mid) + f64::from(pull) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let predicted = 0.5 * (lo + hi);
+    let measured = f64::from(v.y / v.x);
+    assert!(
+        v.x > 0.5 && (measured - predicted).abs() < 0.01 * predicted,
+        "tan(beta) {measured} (v = {v:?}), the model's {predicted} at slip {slip}, sinkage {sinkage} m"
+    );
 }
 
 /// A 1200 kg ray-cast car with four 0.35 m wheels on springs of 40 kN/m,

@@ -6,10 +6,19 @@ mod common;
 
 #[test]
 fn three_minutes_of_random_driving_stay_finite() {
-    let out = common::run_example("soak", &["--minutes", "3", "--seed", "7"]);
+    for vehicle in ["body", "raycast"] {
+        three_minutes_of(vehicle);
+    }
+}
+
+fn three_minutes_of(vehicle: &str) {
+    let out = common::run_example(
+        "soak",
+        &["--minutes", "3", "--seed", "7", "--vehicle", vehicle],
+    );
     assert!(
         out.status.success(),
-        "{}",
+        "{vehicle}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     let json = common::last_json_line(&out);
@@ -30,7 +39,7 @@ fn three_minutes_of_random_driving_stay_finite() {
         ],
         &["finite"],
     );
-    assert_eq!(json["finite"], true);
+    assert_eq!(json["finite"], true, "{vehicle}");
     // 10800 steps of 1/60 s, summed in f32.
     let simulated = json["simulated_s"].as_f64().unwrap();
     assert!((simulated - 180.0).abs() < 1e-3, "simulated {simulated} s");
@@ -44,6 +53,7 @@ fn bad_flags_exit_2() {
             (&["--minutes", "0"], "--minutes"),
             (&["--minutes", "601"], "--minutes"),
             (&["--seed", "-3"], "-3"),
+            (&["--vehicle", "boat"], "boat"),
             (&["--bogus"], "--bogus"),
         ],
     );

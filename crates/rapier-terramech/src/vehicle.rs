@@ -21,9 +21,12 @@
 //!   traction linearised in the slip velocity, taken at the step's end, so
 //!   a motor whose torque falls with speed does not set the spin swinging
 //!   and a steady wheel's traction is exactly the model's;
-//! - the brake, the residual torque, the compaction and the lateral force
-//!   are rows that stop the motion they act on up to their bounds and
-//!   never reverse it.
+//! - the lateral row of a moving wheel is the paper's regularized row (eq.
+//!   17, the body wheels' default): a damper that gives the model's force
+//!   at the wheel's slip angle, up to the patch's capacity; at rest a row
+//!   that holds up to the capacity, so a car parks on a side slope;
+//! - the brake, the residual torque and the compaction are rows that stop
+//!   the motion they act on up to their bounds and never reverse it.
 //!
 //! The forces on the chassis are applied for the Rapier step, as Rapier's
 //! controller applies its impulses. A world whose only soil wheels are

@@ -65,6 +65,8 @@ pub(crate) struct Touch {
     traction: TractionLaw,
     /// Compaction, residual torque and lateral bounds.
     bounds: [f32; 3],
+    /// The lateral row's damping \[N s/m\], 0 for a hard row.
+    lateral_damping: f32,
     normal: NormalRow,
     /// The cosine between the suspension and the ground's normal.
     cos: f32,
@@ -274,12 +276,14 @@ impl SpinRows {
     }
 }
 
-/// A row that stops the chassis' motion along its Jacobian, holding at
-/// most `bound` \[N\].
+/// A row against the chassis' motion along its Jacobian, holding at most
+/// `bound` \[N\]: one that stops it (`damping` 0), or a damper of `damping`
+/// \[N s/m\] taken at the step's end.
 #[derive(Debug, Clone, Copy)]
 struct Stop {
     force: f32,
     bound: f32,
+    damping: f32,
 }
 
 impl Push {
@@ -339,7 +343,13 @@ impl Push {
             (self.forward_row, &mut self.compaction),
             (self.lateral_row, &mut self.lateral),
         ] {
-            let total = (stop.force - j.speed(chassis) * j.gain).clamp(-stop.bound, stop.bound);
+            let total = if stop.damping > 0.0 {
+                let u_free = j.speed(chassis) - stop.force * j.compliance;
+                -stop.damping * u_free / (1.0 + stop.damping * j.compliance)
+            } else {
+                stop.force - j.speed(chassis) * j.gain
+            }
+            .clamp(-stop.bound, stop.bound);
             j.push(chassis, total - stop.force);
             stop.force = total;
         }
@@ -650,7 +660,9 @@ fn suspend(
     let floor = context.settings.slip_speed_floor;
     // The suspension's length where it carries what the ground bears, and
     // the bounds of the rows along the ground.
-    let (l, l_start, evaluation, traction, bounds, soil_stiffness) = match ground.model {
+    let (l, l_start, evaluation, traction, bounds, lateral_damping, soil_stiffness) = match ground
+        .model
+    {
         Some(model) => {
             let evaluate_with = |kinematics: Kinematics, sinkage: f32| {
                 evaluate(&Inputs {
@@ -725,7 +737,20 @@ fn suspend(
             let d = &e.soil.desired;
             let hold = kinematics.rest(floor);
             let capacity = e.soil.lateral_capacity as f32;
-            let lateral = (e.soil.lateral.abs() as f32).max(hold * capacity);
+            // At rest a hard row holds up to the patch's capacity (a car
+            // parks on a side slope); moving, the paper's eq. 17 as the body
+            // wheels' default lateral row: a damper giving the model's force
+            // at the slip angle, up to the capacity, so a skid-steered
+            // vehicle's wheels slide sideways as the model says.
+            let (lateral, lateral_damping) = if hold == 0.0 {
+                let u = kinematics
+                    .u_rim_lateral
+                    .abs()
+                    .max(context.settings.regularization_speed_floor);
+                (capacity, e.soil.lateral.abs() as f32 / u)
+            } else {
+                ((e.soil.lateral.abs() as f32).max(hold * capacity), 0.0)
+            };
             // The traction's slope from a second evaluation, the slip
             // velocity moved away from zero slip by the rim.
             let slip_velocity = -kinematics.u_traction;
@@ -772,7 +797,15 @@ fn suspend(
                 capacity,
             };
             let bounds = [d.compaction.abs() as f32, d.residual_torque as f32, lateral];
-            (l, l_start, Some(e), traction, bounds, soil_stiffness)
+            (
+                l,
+                l_start,
+                Some(e),
+                traction,
+                bounds,
+                lateral_damping,
+                soil_stiffness,
+            )
         }
         None => (
             l_touch.clamp(l_min, l_max),
@@ -785,6 +818,7 @@ fn suspend(
                 capacity: 0.0,
             },
             [0.0; 3],
+            0.0,
             f32::INFINITY,
         ),
     };
@@ -819,6 +853,7 @@ fn suspend(
         evaluation,
         traction,
         bounds,
+        lateral_damping,
         normal: normal_row,
         cos,
         suspension_stiffness,
@@ -886,10 +921,12 @@ fn rows(
         compaction: Stop {
             force: 0.0,
             bound: compaction_bound,
+            damping: 0.0,
         },
         lateral: Stop {
             force: 0.0,
             bound: lateral_bound,
+            damping: touch.lateral_damping,
         },
     }
 }
