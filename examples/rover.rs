@@ -24,7 +24,7 @@ use bevy_terramech::{
     ModelKind, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
     TerramechDebugPlugin,
 };
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use rapier_terramech::ApplicationMode;
 use rover_demo::*;
 use terramech::Decomposition;
@@ -57,16 +57,8 @@ struct Args {
     frames: u32,
     /// The rover's wheels: bodies on joints, or its ray-cast twin (same
     /// masses, wheels and motors).
-    #[arg(long, value_enum, default_value = "body")]
-    vehicle: VehicleArg,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum VehicleArg {
-    /// Wheel bodies on revolute joints.
-    Body,
-    /// Ray-cast wheels.
-    Raycast,
+    #[arg(long, value_enum, default_value_t)]
+    vehicle: Vehicle,
 }
 
 fn main() -> ExitCode {
@@ -94,10 +86,7 @@ fn main() -> ExitCode {
         Err(e) => return fail(PROGRAM, e),
     };
     let setup = RoverSetup {
-        vehicle: match args.vehicle {
-            VehicleArg::Body => Vehicle::BodyWheels,
-            VehicleArg::Raycast => Vehicle::Raycast,
-        },
+        vehicle: args.vehicle,
         ..RoverSetup::default()
     };
     if args.headless {

@@ -12,7 +12,7 @@ use clap::{Parser, ValueEnum};
 use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy, TerramechSettings};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
-use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec};
+use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec, Vehicle};
 use testbed::terrain::Heightmap;
 use testbed::terrain::{SoilRegion, assets_dir};
 use testbed::world::SoilWorld;
@@ -81,16 +81,8 @@ struct Args {
     /// The rovers: the demo's, with wheel bodies (against the same rovers
     /// on rigid contacts), or its ray-cast twin (against Rapier's
     /// `DynamicRayCastVehicleController` twin on the rigid terrain).
-    #[arg(long, value_enum, default_value = "body")]
-    vehicle: VehicleArg,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum VehicleArg {
-    /// Wheel bodies on revolute joints.
-    Body,
-    /// Ray-cast wheels.
-    Raycast,
+    #[arg(long, value_enum, default_value_t)]
+    vehicle: Vehicle,
 }
 
 fn main() -> ExitCode {
@@ -136,19 +128,19 @@ fn main() -> ExitCode {
         regularization,
     };
     match args.vehicle {
-        VehicleArg::Body => println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio"),
-        VehicleArg::Raycast => {
+        Vehicle::BodyWheels => println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio"),
+        Vehicle::Raycast => {
             println!("rovers,steps,us_per_step_rapier_raycast,us_per_step_soil_raycast,ratio")
         }
     }
     for &count in &args.rovers {
         let poses = starting_poses(&heightmap, count);
         let (mut reference, mut soil): (Box<dyn Fleet>, Box<dyn Fleet>) = match args.vehicle {
-            VehicleArg::Body => (
+            Vehicle::BodyWheels => (
                 Box::new(BodyFleet::new(&heightmap, &poses, None)),
                 Box::new(BodyFleet::new(&heightmap, &poses, Some(&soil))),
             ),
-            VehicleArg::Raycast => (
+            Vehicle::Raycast => (
                 Box::new(RapierRaycastFleet::new(&heightmap, &poses)),
                 Box::new(SoilRaycastFleet::new(&heightmap, &poses, &soil)),
             ),

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use bevy::ecs::system::RunSystemOnce;
 use bevy::prelude::*;
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use rover_demo::*;
 use testbed::{fail, parse_args};
 
@@ -47,16 +47,8 @@ struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// The rover's wheels: bodies on joints, or its ray-cast twin.
-    #[arg(long, value_enum, default_value = "body")]
-    vehicle: VehicleArg,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum VehicleArg {
-    /// Wheel bodies on revolute joints.
-    Body,
-    /// Ray-cast wheels.
-    Raycast,
+    #[arg(long, value_enum, default_value_t)]
+    vehicle: Vehicle,
 }
 
 /// xorshift64*: reproducible commands without a dependency.
@@ -96,10 +88,7 @@ fn main() -> ExitCode {
     };
     let start = Instant::now();
     let setup = RoverSetup {
-        vehicle: match args.vehicle {
-            VehicleArg::Body => Vehicle::BodyWheels,
-            VehicleArg::Raycast => Vehicle::Raycast,
-        },
+        vehicle: args.vehicle,
         ..RoverSetup::default()
     };
     let Some(mut app) = headless_app(setup, heightmap, DT) else {

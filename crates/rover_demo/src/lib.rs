@@ -14,7 +14,7 @@ use bevy_terramech::{
 use rapier_terramech::{ApplicationMode, Regularization, WheelTelemetry};
 use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
 
-pub use testbed::rover::{RoverSpec, motor, motor_torque};
+pub use testbed::rover::{RoverSpec, Vehicle, motor, motor_torque};
 pub use testbed::terrain::{
     Heightmap, SoilRegion, TERRAIN_HEIGHT, TERRAIN_X, TERRAIN_Z, assets_dir,
 };
@@ -134,18 +134,6 @@ impl Metrics {
             self.slip_sum / self.slip_count as f64
         }
     }
-}
-
-/// How the rover's wheels are built.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Vehicle {
-    /// Wheel bodies on revolute joints, soil wheels of the plugin.
-    #[default]
-    BodyWheels,
-    /// The ray-cast twin: one chassis body of the same total mass on four
-    /// ray-cast wheels of the same size, spin inertia and motors, on stiff,
-    /// critically damped suspensions ([`RaycastTuning::TWIN`]).
-    Raycast,
 }
 
 /// Where the rover starts, on which wheels, and with which soil model and

@@ -292,6 +292,39 @@ impl RaycastTuning {
     }
 }
 
+/// A rover's wheels: bodies or ray-cast, for the examples' `--vehicle`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Vehicle {
+    /// Wheel bodies on revolute joints, soil wheels of the plugin.
+    #[default]
+    #[value(name = "body")]
+    BodyWheels,
+    /// The ray-cast twin: one chassis body of the same total mass on four
+    /// ray-cast wheels of the same size, spin inertia and motors.
+    Raycast,
+}
+
+/// The twin's chassis body and box at `pose` (z up), its wheels touching
+/// the plane z = 0 of `pose` on relaxed springs.
+fn spawn_raycast_chassis(
+    spec: &RoverSpec,
+    pose: Pose,
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+) -> RigidBodyHandle {
+    let chassis = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .pose(pose * Pose::from_translation(Vector::Z * raycast_chassis_height(spec))),
+    );
+    let h = spec.chassis_half_extents;
+    colliders.insert_with_parent(
+        ColliderBuilder::cuboid(h.x, h.y, h.z).mass(raycast_chassis_mass(spec)),
+        chassis,
+        bodies,
+    );
+    chassis
+}
+
 /// The twin's chassis mass \[kg\]: the rover's chassis carrying its wheels.
 pub fn raycast_chassis_mass(spec: &RoverSpec) -> f32 {
     spec.chassis_mass + 4.0 * spec.wheel_mass
@@ -319,16 +352,7 @@ impl RaycastRover {
         colliders: &mut ColliderSet,
         plugin: &mut Terramech,
     ) -> Self {
-        let chassis = bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(pose * Pose::from_translation(Vector::Z * raycast_chassis_height(spec))),
-        );
-        let h = spec.chassis_half_extents;
-        colliders.insert_with_parent(
-            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(raycast_chassis_mass(spec)),
-            chassis,
-            bodies,
-        );
+        let chassis = spawn_raycast_chassis(spec, pose, bodies, colliders);
         let wheels = tuning
             .wheels(spec, Vector::Z, Vector::Y)
             .map(|w| w.build().expect("the twin's wheel parameters are valid"))
@@ -370,16 +394,7 @@ impl RapierRaycastRover {
         colliders: &mut ColliderSet,
     ) -> Self {
         let total = raycast_chassis_mass(spec);
-        let chassis = bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(pose * Pose::from_translation(Vector::Z * raycast_chassis_height(spec))),
-        );
-        let h = spec.chassis_half_extents;
-        colliders.insert_with_parent(
-            ColliderBuilder::cuboid(h.x, h.y, h.z).mass(total),
-            chassis,
-            bodies,
-        );
+        let chassis = spawn_raycast_chassis(spec, pose, bodies, colliders);
         let mut controller = DynamicRayCastVehicleController::new(chassis);
         controller.index_up_axis = 2;
         controller.index_forward_axis = 0;

@@ -294,19 +294,24 @@ impl Push {
             + self.lateral_row.linear * self.lateral.force
     }
 
-    /// One projected Gauss-Seidel pass over the wheel's rows, each seeing
-    /// what every other row of the vehicle holds on `chassis` so far.
-    /// Returns the largest change of a force in it \[N\] (torques over the
-    /// radius).
-    fn relax(&mut self, chassis: &mut Chassis, floor: f32) -> f32 {
-        let held = [
+    /// What the rows hold \[N\], the torques over the radius.
+    fn held(&self) -> [f32; 6] {
+        [
             self.normal.force,
             self.spin.traction,
             self.compaction.force,
             self.lateral.force,
             self.spin.braking / self.spin.radius,
             self.spin.torque / self.spin.radius,
-        ];
+        ]
+    }
+
+    /// One projected Gauss-Seidel pass over the wheel's rows, each seeing
+    /// what every other row of the vehicle holds on `chassis` so far.
+    /// Returns the largest change of a force in it \[N\] (torques over the
+    /// radius).
+    fn relax(&mut self, chassis: &mut Chassis, floor: f32) -> f32 {
+        let held = self.held();
         let j = self.normal_row;
         let row = &mut self.normal;
         let v_free = j.speed(chassis) - row.force * j.compliance;
@@ -353,16 +358,8 @@ impl Push {
             j.push(chassis, total - stop.force);
             stop.force = total;
         }
-        let after = [
-            self.normal.force,
-            self.spin.traction,
-            self.compaction.force,
-            self.lateral.force,
-            self.spin.braking / self.spin.radius,
-            self.spin.torque / self.spin.radius,
-        ];
         held.iter()
-            .zip(after)
+            .zip(self.held())
             .map(|(b, a)| (a - b).abs())
             .fold(0.0, f32::max)
     }
