@@ -64,6 +64,23 @@ impl World {
     }
 }
 
+/// The plugin's own work for one step of `p`, without Rapier's: the
+/// pre-step, and the post-step that takes its queued forces off again.
+fn pre_and_post_step(plugin: &mut Terramech, p: &mut PhysicsWorld) {
+    let params = p.integration_parameters;
+    plugin.pre_step(
+        &params,
+        p.gravity,
+        &mut p.bodies,
+        &p.colliders,
+        &p.broad_phase,
+        &p.narrow_phase,
+        &mut p.impulse_joints,
+    );
+    plugin.post_step(&params, &mut p.bodies, &p.impulse_joints);
+    black_box(&*plugin);
+}
+
 fn step(c: &mut Criterion) {
     let mut rigid = world(false, SteppingStrategy::Unchanged);
     c.bench_function("step_rigid_contact", |b| b.iter(|| rigid.step()));
@@ -77,21 +94,7 @@ fn step(c: &mut Criterion) {
     }
     let mut soil = world(true, SteppingStrategy::Unchanged);
     c.bench_function("pre_and_post_step_one_wheel", |b| {
-        b.iter(|| {
-            let (p, plugin) = (&mut soil.physics, &mut soil.plugin);
-            let params = p.integration_parameters;
-            plugin.pre_step(
-                &params,
-                p.gravity,
-                &mut p.bodies,
-                &p.colliders,
-                &p.broad_phase,
-                &p.narrow_phase,
-                &mut p.impulse_joints,
-            );
-            plugin.post_step(&params, &mut p.bodies, &p.impulse_joints);
-            black_box(&soil.plugin);
-        })
+        b.iter(|| pre_and_post_step(&mut soil.plugin, &mut soil.physics))
     });
 }
 
@@ -155,21 +158,7 @@ fn raycast(c: &mut Criterion) {
         c.bench_function(name, |b| {
             b.iter_batched_ref(
                 || warm.clone(),
-                |plugin| {
-                    let params = p.integration_parameters;
-                    plugin.pre_step(
-                        &params,
-                        p.gravity,
-                        &mut p.bodies,
-                        &p.colliders,
-                        &p.broad_phase,
-                        &p.narrow_phase,
-                        &mut p.impulse_joints,
-                    );
-                    // The forces queued for the Rapier step, taken off again.
-                    plugin.post_step(&params, &mut p.bodies, &p.impulse_joints);
-                    black_box(&*plugin);
-                },
+                |plugin| pre_and_post_step(plugin, p),
                 BatchSize::SmallInput,
             )
         });

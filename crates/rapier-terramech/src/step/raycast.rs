@@ -269,11 +269,6 @@ impl SpinRows {
     fn spin_with(&self, traction: f32, braking: f32, torque: f32) -> f32 {
         self.driven + self.compliance * (braking + torque - traction * self.radius)
     }
-
-    /// The torque that stops `spin` over the step, held to +-`bound`.
-    fn stopping(&self, spin: f32, bound: f32) -> f32 {
-        (-spin * self.stiffness).clamp(-bound, bound)
-    }
 }
 
 /// A row against the chassis' motion along its Jacobian, holding at most
@@ -332,7 +327,7 @@ impl Push {
             let before = rows.spin_with(0.0, rows.braking, rows.torque);
             rows.traction = rows.law.solve(r * before - u_free, rows.gain, rows.damping);
             let driven = rows.spin_with(rows.traction, 0.0, rows.torque);
-            rows.braking = rows.stopping(driven, rows.brake);
+            rows.braking = stopping(driven, rows.stiffness, rows.brake);
             // A braked wheel's T_rr (against its spin) turns it with its
             // spin, as the body wheels' fixed row does.
             let turning = rows.spin_with(rows.traction, rows.braking, 0.0);
@@ -340,7 +335,7 @@ impl Push {
             rows.torque = if t_rr * turning < 0.0 && (r * turning).abs() > floor {
                 -t_rr
             } else {
-                rows.stopping(turning, t_rr.abs())
+                stopping(turning, rows.stiffness, t_rr.abs())
             };
         }
         j.push(chassis, rows.traction - old);
@@ -352,7 +347,7 @@ impl Push {
                 let u_free = j.speed(chassis) - stop.force * j.compliance;
                 -stop.damping * u_free / (1.0 + stop.damping * j.compliance)
             } else {
-                stop.force - j.speed(chassis) * j.gain
+                stop.force + stopping(j.speed(chassis), j.gain, f32::INFINITY)
             }
             .clamp(-stop.bound, stop.bound);
             j.push(chassis, total - stop.force);
@@ -390,15 +385,12 @@ impl Chassis {
     }
 }
 
-/// The force that brings a velocity `u` to rest over `h` through an
-/// inverse mass `inv_mass`, held to +-`bound`: a row that can stop the
-/// motion it acts on and never reverse it.
-fn stopping(u: f32, inv_mass: f32, h: f32, bound: f32) -> f32 {
-    if inv_mass > 0.0 && h > 0.0 {
-        (-u / (h * inv_mass)).clamp(-bound, bound)
-    } else {
-        0.0
-    }
+/// The force (or torque) that brings a speed `u` to rest over the step
+/// through `gain` (1 / (h M^-1), 0 for what cannot move), held to
+/// +-`bound`: a row that can stop the motion it acts on and never reverse
+/// it.
+fn stopping(u: f32, gain: f32, bound: f32) -> f32 {
+    (-u * gain).clamp(-bound, bound)
 }
 
 /// Computes every wheel of `vehicle` for a Rapier step of `context.dt`,
@@ -595,8 +587,7 @@ fn suspend(
     // never reverses it).
     let spin_start = wheel.spin;
     let spin = spin_start + h * wheel.engine_torque / inertia;
-    let brake =
-        |spin: f32| spin + h * stopping(spin, 1.0 / inertia, h, wheel.brake.max(0.0)) / inertia;
+    let brake = |spin: f32| spin + h * stopping(spin, inertia / h, wheel.brake.max(0.0)) / inertia;
     let airborne = |wheel: &mut RaycastWheel, spin: f32| {
         // A non-finite control (a NaN torque) stops the wheel, never the
         // world.
