@@ -116,6 +116,7 @@ pub struct RaycastWheelBuilder {
     width: f32,
     inertia: f32,
     grousers: Option<terramech::Grousers>,
+    tabulated: bool,
 }
 
 impl RaycastWheelBuilder {
@@ -140,6 +141,7 @@ impl RaycastWheelBuilder {
             width,
             inertia,
             grousers: None,
+            tabulated: true,
         }
     }
 
@@ -160,6 +162,18 @@ impl RaycastWheelBuilder {
     /// Lugs on the rim (see [`terramech::Grousers`]).
     pub fn grousers(mut self, grousers: terramech::Grousers) -> Self {
         self.grousers = Some(grousers);
+        self
+    }
+
+    /// Whether the wheel reads a Wong-Reece soil's law from a
+    /// [`terramech::ContactTable`] (the default), which the plugin keeps one
+    /// of per soil and wheel size met, within
+    /// [`terramech::ContactTable::TOLERANCE`] of the quadrature at a
+    /// fraction of its cost, or integrates the law every step, as body
+    /// wheels do. Cone-index soils are closed-form and
+    /// need no table.
+    pub fn tabulated(mut self, tabulated: bool) -> Self {
+        self.tabulated = tabulated;
         self
     }
 
@@ -214,6 +228,8 @@ impl RaycastWheelBuilder {
             suspension_length: self.suspension.rest_length,
             sinkage: None,
             traction_slope: None,
+            tabulated: self.tabulated,
+            table: None,
             telemetry: RaycastWheelTelemetry::default(),
         })
     }
@@ -262,6 +278,10 @@ pub struct RaycastWheel {
     /// The traction's slope the step last evaluated, reused while the
     /// wheel stays near where it was taken.
     pub(crate) traction_slope: Option<crate::step::TractionSlope>,
+    pub(crate) tabulated: bool,
+    /// The index of the table of the soil it last touched among the
+    /// plugin's, when tabulated.
+    pub(crate) table: Option<usize>,
     pub(crate) telemetry: RaycastWheelTelemetry,
 }
 

@@ -11,7 +11,7 @@ use crate::slip::Slip;
 use crate::soil::{ConeIndexSoil, WongReeceSoil};
 use crate::steady::Model;
 use crate::wheel::Wheel;
-use crate::wong_reece::SideSlip;
+use crate::wong_reece::{SideSlip, WongReeceResultants};
 
 /// One wheel's state against the soil, as the contact law reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,7 +125,13 @@ impl Model {
     /// The contact law of this soil for `wheel` in `state`.
     pub fn contact(&self, wheel: &Wheel, state: &ContactState) -> ContactAnswer {
         match self {
-            Model::WongReece(soil) => wong_reece(soil, wheel, state),
+            Model::WongReece(soil) => {
+                wong_reece_answer(soil, wheel, state, |sinkage, slip, side| {
+                    // f32 lanes: an engine's constraints are f32 at best,
+                    // and the integrals then cost about half.
+                    soil.resultants_with_side_slip_f32(wheel, sinkage, slip, side)
+                })
+            }
             Model::ConeIndex(soil, decomposition) => cone_index(soil, *decomposition, wheel, state),
         }
     }
@@ -138,19 +144,24 @@ fn full_slip_ratio(slip: Slip) -> f64 {
     if slip.ratio < 0.0 { -1.0 } else { 1.0 }
 }
 
-fn wong_reece(soil: &WongReeceSoil, wheel: &Wheel, state: &ContactState) -> ContactAnswer {
+/// The Wong-Reece law in `state` from `resultants_at` a a sinkage \[m\],
+/// slip and side slip: the quadrature's, or a [`crate::ContactTable`]'s.
+pub(crate) fn wong_reece_answer(
+    soil: &WongReeceSoil,
+    wheel: &Wheel,
+    state: &ContactState,
+    mut resultants_at: impl FnMut(f64, f64, SideSlip) -> WongReeceResultants,
+) -> ContactAnswer {
     let r = wheel.radius();
     let (sinkage, slip) = (state.sinkage, state.slip);
-    // f32 lanes: an engine's constraints are f32 at best, and the
-    // integrals then cost about half.
-    let resultants = soil.resultants_with_side_slip_f32(wheel, sinkage, slip.ratio, state.side);
+    let resultants = resultants_at(sinkage, slip.ratio, state.side);
     let desired = resultants.equivalent(r).mirrored(slip.direction);
     let full_slip = if state.full_slip {
         let straight = SideSlip {
             tan_angle: 0.0,
             ..state.side
         };
-        soil.resultants_with_side_slip_f32(wheel, sinkage, full_slip_ratio(slip), straight)
+        resultants_at(sinkage, full_slip_ratio(slip), straight)
             .equivalent(r)
             .mirrored(slip.direction)
     } else {

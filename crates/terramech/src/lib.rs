@@ -38,6 +38,7 @@ mod roots;
 pub mod slip;
 pub mod soil;
 pub mod steady;
+pub mod table;
 mod trig;
 pub mod validation;
 pub mod wheel;
@@ -53,5 +54,6 @@ pub use soil::{
     REFERENCE_WHEEL, ReferenceWheel, SlipSinkage, Soil, ThetaMLaw, WongReeceParams, WongReeceSoil,
 };
 pub use steady::{Model, SteadyError, SteadyPoint, Support};
+pub use table::ContactTable;
 pub use wheel::{Grousers, Wheel};
 pub use wong_reece::{ContactAngles, MAX_TRAVEL_RATIO, SideSlip, Stress, WongReeceResultants};

@@ -3,7 +3,7 @@
 //! ([`terramech::contact`](terramech::contact)) at its sinkage, checked
 //! for what f32 rows can carry.
 
-use terramech::{ContactAnswer, ContactState, Model, SideSlip, Slip};
+use terramech::{ContactAnswer, ContactState, ContactTable, Model, SideSlip, Slip};
 
 use super::state::Kinematics;
 use crate::wheel::{ApplicationMode, Regularization};
@@ -40,9 +40,13 @@ pub(crate) struct Evaluation {
     pub soil: ContactAnswer,
 }
 
-/// Evaluates the model for `inputs`; None when a value the rows use would
-/// not be finite in f32.
-pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
+/// Evaluates the model for `inputs`, from `table` when given (the model's
+/// table for the wheel); None when a value the rows use would not be
+/// finite in f32.
+pub(crate) fn evaluate(
+    inputs: &Inputs<'_>,
+    table: Option<&mut ContactTable>,
+) -> Option<Evaluation> {
     let k = &inputs.kinematics;
     let r = inputs.geometry.radius();
     // A grousered wheel's slip is referred to its shearing radius.
@@ -77,7 +81,10 @@ pub(crate) fn evaluate(inputs: &Inputs<'_>) -> Option<Evaluation> {
             ApplicationMode::Explicit { damping_ratio } if damping_ratio > 0.0
         ),
     };
-    let soil = inputs.model.contact(inputs.geometry, &state);
+    let soil = match table {
+        Some(table) => table.contact(&state),
+        None => inputs.model.contact(inputs.geometry, &state),
+    };
     let values = [
         soil.desired.normal,
         soil.desired.traction,
@@ -146,8 +153,8 @@ mod tests {
         let soil = Preset::LeteSand.soil().wong_reece.unwrap();
         let model = Model::WongReece(soil);
         let wheel = Wheel::paper();
-        let ahead = evaluate(&inputs(&model, &wheel, rolling(1.0, 1.25, 0.1))).unwrap();
-        let back = evaluate(&inputs(&model, &wheel, rolling(-1.0, -1.25, 0.1))).unwrap();
+        let ahead = evaluate(&inputs(&model, &wheel, rolling(1.0, 1.25, 0.1)), None).unwrap();
+        let back = evaluate(&inputs(&model, &wheel, rolling(-1.0, -1.25, 0.1)), None).unwrap();
         assert_eq!(ahead.slip.ratio, back.slip.ratio);
         assert_eq!(back.soil.full_slip, ahead.soil.full_slip.mirrored(-1.0));
         assert_eq!(back.soil.desired, ahead.soil.desired.mirrored(-1.0));

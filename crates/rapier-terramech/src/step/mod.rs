@@ -59,6 +59,8 @@ pub struct Terramech {
     saved: Vec<SavedForces>,
     pushes: Vec<raycast::Push>,
     touches: Vec<Option<raycast::Touch>>,
+    /// The ray-cast wheels' contact tables, one per soil and wheel size.
+    tables: Vec<terramech::ContactTable>,
     timings: StepTimings,
 }
 
@@ -312,6 +314,7 @@ impl Terramech {
             saved,
             pushes,
             touches,
+            tables,
             settings,
             ..
         } = self;
@@ -368,7 +371,7 @@ impl Terramech {
                 colliders,
                 filter,
             );
-            raycast::pre_step(vehicle, &context, &queries, touches, pushes);
+            raycast::pre_step(vehicle, &context, &queries, tables, touches, pushes);
         }
         raycast::apply(pushes, saved, bodies);
     }
@@ -512,7 +515,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         substep_dt: context.substep_dt,
         gravity: context.gravity,
     };
-    let Some(evaluation) = evaluate::evaluate(&inputs) else {
+    let Some(evaluation) = evaluate::evaluate(&inputs, None) else {
         joints::disable(wheel, impulse_joints);
         wheel.memory = lost;
         wheel.telemetry = WheelTelemetry {

@@ -258,6 +258,20 @@ pub(crate) fn contact_with(
     } else {
         (offset / distance, distance)
     };
+    frame_on_plane(handle, normal_ws, height, centre_ws, axle_ws, shape)
+}
+
+/// The contact of a wheel of `shape` centred at `centre_ws` with axle
+/// `axle_ws` (unit) against the plane of unit normal `normal_ws` (out of
+/// the soil) `height` \[m\] below the centre, if it touches it.
+pub(crate) fn frame_on_plane(
+    handle: ColliderHandle,
+    normal_ws: Vector,
+    height: f32,
+    centre_ws: Vector,
+    axle_ws: Vector,
+    shape: WheelShape,
+) -> Option<ContactFrame> {
     let tread = shape.tread(axle_ws, normal_ws);
     let depth = tread.lowest - height;
     if depth <= 0.0 {

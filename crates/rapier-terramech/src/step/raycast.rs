@@ -3,7 +3,7 @@
 //! between the wheels' spins, the soil and the chassis.
 
 use rapier3d::prelude::*;
-use terramech::Bearing;
+use terramech::{Bearing, ContactTable, Model};
 
 use super::StepContext;
 use super::evaluate::{Inputs, evaluate};
@@ -52,6 +52,25 @@ struct Ground {
     model: Option<terramech::Model>,
     friction: f32,
     body: Option<RigidBodyHandle>,
+}
+
+impl Ground {
+    /// The ground of `collider` (`frame.soil`), touched as `frame` says by
+    /// a wheel centred at `centre_ws`.
+    fn new(
+        frame: ContactFrame,
+        centre_ws: Vector,
+        collider: &Collider,
+        context: &StepContext<'_>,
+    ) -> Self {
+        Self {
+            frame,
+            centre_ws,
+            model: context.soils.get(frame.soil).copied(),
+            friction: collider.friction(),
+            body: collider.parent(),
+        }
+    }
 }
 
 /// A wheel on the ground, between its suspension's solve and its rows.
@@ -130,20 +149,37 @@ struct TractionLaw {
 
 impl TractionLaw {
     /// The traction when every other force would leave the slip velocity
-    /// at `w_free` and a traction F changes it by -F `compliance` over the
-    /// step (`gain` its inverse, `damping` 1 / (1 + slope compliance)): the
-    /// law at the end-of-step slip (so a steady wheel's traction is the
-    /// model's), held between zero and the force that stops the slip (a row
-    /// that never reverses the slip it acts on).
-    fn solve(&self, w_free: f32, gain: f32, damping: f32) -> f32 {
-        let stop = w_free * gain;
+    /// at `w_free` and a traction F changes it by -F times the compliance
+    /// `gains` were made for: the law at the end-of-step slip (so a steady
+    /// wheel's traction is the model's), held between zero and the force
+    /// that stops the slip (a row that never reverses the slip it acts on).
+    fn solve(&self, w_free: f32, gains: &LawGains) -> f32 {
+        let stop = w_free * gains.gain;
         let law = if self.slope.is_finite() {
-            damping * (self.force + self.slope * (w_free - self.slip_velocity))
+            gains.damping * (self.force + self.slope * (w_free - self.slip_velocity))
         } else {
             stop
         };
         law.clamp(stop.min(0.0), stop.max(0.0))
             .clamp(-self.capacity, self.capacity)
+    }
+}
+
+/// What [`TractionLaw::solve`] needs of the compliance a traction meets
+/// (the slip velocity's change per newton over the step, > 0): its inverse,
+/// and 1 / (1 + slope compliance).
+#[derive(Debug, Clone, Copy)]
+struct LawGains {
+    gain: f32,
+    damping: f32,
+}
+
+impl LawGains {
+    fn new(compliance: f32, slope: f32) -> Self {
+        Self {
+            gain: 1.0 / compliance,
+            damping: 1.0 / (1.0 + slope * compliance),
+        }
     }
 }
 
@@ -182,9 +218,9 @@ pub(crate) struct Push {
     lateral_row: Jacobian,
     normal: NormalRow,
     spin: SpinRows,
-    /// The rows that stop the chassis' motion: compaction along the
-    /// heading, lateral.
-    compaction: Stop,
+    /// The compaction along the heading, solved with the traction, and the
+    /// lateral row.
+    compaction: Bounded,
     lateral: Stop,
 }
 
@@ -254,10 +290,11 @@ struct SpinRows {
     /// h / I, the spin's change per newton metre \[rad/(N m s)\], and I / h.
     compliance: f32,
     stiffness: f32,
-    /// The traction's [`TractionLaw::solve`] gain and damping, through the
-    /// spin and the chassis.
-    gain: f32,
-    damping: f32,
+    /// The traction's [`TractionLaw::solve`] gains through the spin and the
+    /// chassis, and through the spin alone (the chassis held along the
+    /// heading by the compaction row).
+    through_chassis: LawGains,
+    spin_only: LawGains,
     /// The brake's torque limit and the residual torque's bound \[N m\].
     brake: f32,
     residual_torque: f32,
@@ -279,6 +316,13 @@ struct Stop {
     force: f32,
     bound: f32,
     damping: f32,
+}
+
+/// A force of at most `bound` \[N\] either way.
+#[derive(Debug, Clone, Copy)]
+struct Bounded {
+    force: f32,
+    bound: f32,
 }
 
 impl Push {
@@ -319,13 +363,31 @@ impl Push {
         }
         let j = self.forward_row;
         let rows = &mut self.spin;
+        let compaction = &mut self.compaction;
         let r = rows.radius;
-        let old = rows.traction;
-        // The chassis without this wheel's traction.
+        let old = rows.traction + compaction.force;
+        // The traction and the compaction push the chassis along one
+        // direction: solved together, as a block, where one after the
+        // other they trade force for many passes. Either the compaction
+        // holds the chassis (the traction turns the spin alone) or it is
+        // at its bound.
         let u_free = j.speed(chassis) - old * j.compliance;
         for _ in 0..SPIN_ROW_ITERATIONS {
             let before = rows.spin_with(0.0, rows.braking, rows.torque);
-            rows.traction = rows.law.solve(r * before - u_free, rows.gain, rows.damping);
+            let held = rows.law.solve(r * before, &rows.spin_only);
+            let holding = -u_free * j.gain - held;
+            (rows.traction, compaction.force) =
+                if j.compliance > 0.0 && holding.abs() <= compaction.bound {
+                    (held, holding)
+                } else {
+                    let force = if j.compliance > 0.0 {
+                        holding.signum() * compaction.bound
+                    } else {
+                        0.0
+                    };
+                    let w_free = r * before - (u_free + force * j.compliance);
+                    (rows.law.solve(w_free, &rows.through_chassis), force)
+                };
             let driven = rows.spin_with(rows.traction, 0.0, rows.torque);
             rows.braking = stopping(driven, rows.stiffness, rows.brake);
             // A braked wheel's T_rr (against its spin) turns it with its
@@ -338,21 +400,17 @@ impl Push {
                 stopping(turning, rows.stiffness, t_rr.abs())
             };
         }
-        j.push(chassis, rows.traction - old);
-        for (j, stop) in [
-            (self.forward_row, &mut self.compaction),
-            (self.lateral_row, &mut self.lateral),
-        ] {
-            let total = if stop.damping > 0.0 {
-                let u_free = j.speed(chassis) - stop.force * j.compliance;
-                -stop.damping * u_free / (1.0 + stop.damping * j.compliance)
-            } else {
-                stop.force + stopping(j.speed(chassis), j.gain, f32::INFINITY)
-            }
-            .clamp(-stop.bound, stop.bound);
-            j.push(chassis, total - stop.force);
-            stop.force = total;
+        j.push(chassis, rows.traction + compaction.force - old);
+        let (j, stop) = (self.lateral_row, &mut self.lateral);
+        let total = if stop.damping > 0.0 {
+            let u_free = j.speed(chassis) - stop.force * j.compliance;
+            -stop.damping * u_free / (1.0 + stop.damping * j.compliance)
+        } else {
+            stop.force + stopping(j.speed(chassis), j.gain, f32::INFINITY)
         }
+        .clamp(-stop.bound, stop.bound);
+        j.push(chassis, total - stop.force);
+        stop.force = total;
         held.iter()
             .zip(self.held())
             .map(|(b, a)| (a - b).abs())
@@ -399,6 +457,7 @@ pub(crate) fn pre_step(
     vehicle: &mut SoilVehicle,
     context: &StepContext<'_>,
     queries: &QueryPipeline<'_>,
+    tables: &mut Vec<ContactTable>,
     touches: &mut Vec<Option<Touch>>,
     pushes: &mut Vec<Push>,
 ) {
@@ -431,7 +490,7 @@ pub(crate) fn pre_step(
     }
     touches.clear();
     for wheel in &mut vehicle.wheels {
-        touches.push(suspend(wheel, &chassis, context, queries));
+        touches.push(suspend(wheel, &chassis, context, queries, tables));
     }
     // The rows see the chassis as every wheel's normal force moves it in
     // the step too (a braked car pitching back on its springs must not
@@ -499,6 +558,46 @@ pub(crate) fn apply(
 }
 
 /// The deepest ground the wheel's cylinder touches centred at `centre_ws`.
+/// The ground a ray along the suspension meets, as Rapier's ray-cast
+/// controller finds it, and the wheel's contact with the hit's plane at
+/// the first of the suspension `lengths` at which it touches it. None
+/// when the ray meets nothing, or starts inside what it meets (a chassis
+/// sunk into the ground), for [`ground_at`]'s search around the hub.
+fn ground_along(
+    top_ws: Vector,
+    direction_ws: Vector,
+    lengths: [f32; 2],
+    axle_ws: Vector,
+    shape: WheelShape,
+    context: &StepContext<'_>,
+    queries: &QueryPipeline<'_>,
+) -> Option<Ground> {
+    let ray = Ray::new(top_ws, direction_ws);
+    let reach = lengths[1] + shape.reach();
+    let (handle, hit) = queries.cast_ray_and_get_normal(&ray, reach, true)?;
+    let length = hit.normal.length();
+    // A degenerate normal (NaN or zero) is no plane to stand on.
+    if hit.time_of_impact <= 0.0 || !length.is_normal() {
+        return None;
+    }
+    let normal = hit.normal / length;
+    let normal_ws = if normal.dot(direction_ws) > 0.0 {
+        -normal
+    } else {
+        normal
+    };
+    let point = ray.point_at(hit.time_of_impact);
+    let collider = queries.colliders.get(handle)?;
+    lengths.into_iter().find_map(|l| {
+        let centre_ws = top_ws + direction_ws * l;
+        let height = (centre_ws - point).dot(normal_ws);
+        let frame = query::frame_on_plane(handle, normal_ws, height, centre_ws, axle_ws, shape)?;
+        Some(Ground::new(frame, centre_ws, collider, context))
+    })
+}
+
+/// The ground a wheel's cylinder touches at a hub position, from the
+/// surface nearest the hub.
 fn ground_at(
     centre_ws: Vector,
     axle_ws: Vector,
@@ -533,13 +632,30 @@ fn ground_at(
     }
     let (frame, handle) = best?;
     let collider = queries.colliders.get(handle)?;
-    Some(Ground {
-        frame,
-        centre_ws,
-        model: context.soils.get(handle).copied(),
-        friction: collider.friction(),
-        body: collider.parent(),
-    })
+    Some(Ground::new(frame, centre_ws, collider, context))
+}
+
+/// The table of `soil` for `wheel` among `tables`: the one the wheel
+/// holds, one another wheel made, or a new one. Tables are kept for the
+/// plugin's life: one per soil and wheel size met.
+fn table_for<'t>(
+    tables: &'t mut Vec<ContactTable>,
+    held: &mut Option<usize>,
+    soil: &terramech::WongReeceSoil,
+    wheel: &terramech::Wheel,
+) -> &'t mut ContactTable {
+    let index = match held.filter(|&k| tables.get(k).is_some_and(|t| t.is_for(soil, wheel))) {
+        Some(k) => k,
+        None => match tables.iter().position(|t| t.is_for(soil, wheel)) {
+            Some(k) => k,
+            None => {
+                tables.push(ContactTable::new(*soil, *wheel));
+                tables.len() - 1
+            }
+        },
+    };
+    *held = Some(index);
+    &mut tables[index]
 }
 
 /// The soil's stiffness and rate resistance \[N/m, N s/m\] at the sinkage
@@ -562,6 +678,7 @@ fn suspend(
     chassis: &Chassis,
     context: &StepContext<'_>,
     queries: &QueryPipeline<'_>,
+    tables: &mut Vec<ContactTable>,
 ) -> Option<Touch> {
     let h = context.dt;
     let s = wheel.suspension;
@@ -604,13 +721,24 @@ fn suspend(
         };
         None
     };
-    let ground = ground_at(
-        top_ws + direction_ws * l_prev,
+    let ground = ground_along(
+        top_ws,
+        direction_ws,
+        [l_prev, l_max],
         axle_ws,
         shape,
         context,
         queries,
     )
+    .or_else(|| {
+        ground_at(
+            top_ws + direction_ws * l_prev,
+            axle_ws,
+            shape,
+            context,
+            queries,
+        )
+    })
     .or_else(|| {
         ground_at(
             top_ws + direction_ws * l_max,
@@ -652,20 +780,29 @@ fn suspend(
         .model
     {
         Some(model) => {
-            let evaluate_with = |kinematics: Kinematics, sinkage: f32| {
-                evaluate(&Inputs {
-                    model: &model,
-                    geometry: &wheel.geometry,
-                    mode: ApplicationMode::Implicit,
-                    regularization: Regularization::NONE,
-                    sinkage: sinkage.clamp(MIN_LINEARISATION_SINKAGE * r, r),
-                    kinematics,
-                    slip_speed_floor: floor,
-                    substep_dt: h,
-                    gravity: context.gravity,
-                })
+            let mut table = match model {
+                Model::WongReece(soil) if wheel.tabulated => {
+                    Some(table_for(tables, &mut wheel.table, &soil, &wheel.geometry))
+                }
+                _ => None,
             };
-            let evaluate_at = |sinkage: f32| evaluate_with(kinematics, sinkage);
+            let mut evaluate_with = |kinematics: Kinematics, sinkage: f32| {
+                evaluate(
+                    &Inputs {
+                        model: &model,
+                        geometry: &wheel.geometry,
+                        mode: ApplicationMode::Implicit,
+                        regularization: Regularization::NONE,
+                        sinkage: sinkage.clamp(MIN_LINEARISATION_SINKAGE * r, r),
+                        kinematics,
+                        slip_speed_floor: floor,
+                        substep_dt: h,
+                        gravity: context.gravity,
+                    },
+                    table.as_deref_mut(),
+                )
+            };
+            let mut evaluate_at = |sinkage: f32| evaluate_with(kinematics, sinkage);
             // Newton on spring(l) = cos F(z), z = (l - l_touch) cos and
             // F(z) = F_n(z_e) + k (z - z_e) + c (z - z_prev) / h, from the
             // sinkage z_e the law was evaluated at: with the law's upper
@@ -880,7 +1017,7 @@ fn rows(
     normal.slope = damping * normal.stiffness * h;
     let r = wheel.geometry.radius() as f32;
     let compliance = h / wheel.inertia;
-    let total = forward_row.compliance + r * r * compliance;
+    let spin_compliance = r * r * compliance;
     let law = touch.traction;
     Push {
         pair: ForcePair {
@@ -901,15 +1038,14 @@ fn rows(
             radius: r,
             compliance,
             stiffness: wheel.inertia / h,
-            gain: 1.0 / total,
-            damping: 1.0 / (1.0 + law.slope * total),
+            through_chassis: LawGains::new(forward_row.compliance + spin_compliance, law.slope),
+            spin_only: LawGains::new(spin_compliance, law.slope),
             brake: wheel.brake.max(0.0),
             residual_torque,
         },
-        compaction: Stop {
+        compaction: Bounded {
             force: 0.0,
             bound: compaction_bound,
-            damping: 0.0,
         },
         lateral: Stop {
             force: 0.0,
