@@ -1,8 +1,11 @@
 //! Ray-cast vehicles on soil: the paper's single wheel as a ray-cast wheel
-//! against the history-free steady state, and a ray-cast car set down on
-//! the stiffest and the softest presets at real-time steps.
+//! against the history-free steady state, a ray-cast car set down on the
+//! stiffest and the softest presets at real-time steps, and the ground a
+//! wheel finds over a gap by each query.
 
-use rapier_terramech::{RaycastWheelBuilder, SoilVehicle, SoilVehicleHandle, Suspension};
+use rapier_terramech::{
+    GroundQuery, RaycastWheelBuilder, SoilVehicle, SoilVehicleHandle, Suspension,
+};
 use rapier3d::prelude::*;
 use terramech::steady::{Actuation, single_wheel_steady_state};
 use terramech::{Model, Preset, Support, Wheel};
@@ -625,6 +628,72 @@ fn a_raycast_car_brakes_to_a_stop_and_parks_on_a_side_slope() {
 }
 
 /// One step of `world` through its plugin.
+/// Over a gap 0.3 m wide and 0.1 m deep between two rigid blocks, a wheel
+/// of r = 0.2794 m whose ground is its cylinder rests on the gap's edges,
+/// its hub sqrt(r^2 - 0.15^2) above them; one whose ground is the ray along
+/// its suspension meets the gap's floor, its hub r above it. Both are
+/// judged by the chassis' height, the hub's plus the suspension's length
+/// under the chassis' weight.
+#[test]
+fn over_a_narrow_gap_the_cylinder_rests_on_the_edges_and_the_ray_finds_the_floor() {
+    let (half_gap, depth) = (0.15f32, 0.1f32);
+    let on_edges = (RADIUS * RADIUS - half_gap * half_gap).sqrt();
+    let on_floor = RADIUS - depth;
+    let compression = MASS * G / STIFFNESS;
+    for (query, hub) in [
+        (GroundQuery::Ray, on_floor),
+        (GroundQuery::Cylinder, on_edges),
+    ] {
+        let mut world = SoilWorld::new(1.0 / 60.0, true);
+        let colliders = &mut world.physics.colliders;
+        for x in [-(5.0 + half_gap), 5.0 + half_gap] {
+            colliders.insert(
+                ColliderBuilder::cuboid(5.0, 5.0, 1.0).translation(Vector::new(x, 0.0, -1.0)),
+            );
+        }
+        colliders.insert(
+            ColliderBuilder::cuboid(half_gap, 5.0, 1.0).translation(Vector::new(
+                0.0,
+                0.0,
+                -1.0 - depth,
+            )),
+        );
+        let chassis = world.physics.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.0, RADIUS + REST_LENGTH))
+                .enabled_translations(false, false, true)
+                .enabled_rotations(false, false, false)
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, MASS, Vector::ONE)),
+        );
+        let wheel = RaycastWheelBuilder::new(
+            Vector::ZERO,
+            Suspension::new(REST_LENGTH, STIFFNESS, 2.0 * (STIFFNESS * MASS).sqrt()),
+            RADIUS,
+            WIDTH,
+            INERTIA,
+        )
+        .direction(-Vector::Z)
+        .axle(Vector::Y)
+        .ground_query(query)
+        .build()
+        .unwrap();
+        let plugin = world.plugin.as_mut().unwrap();
+        plugin
+            .vehicles
+            .insert(SoilVehicle::new(chassis, vec![wheel]));
+        for _ in 0..180 {
+            step(&mut world);
+        }
+        let z = world.physics.bodies[chassis].translation().z;
+        let want = hub + REST_LENGTH - compression;
+        assert!(
+            (z - want).abs() < 2e-3,
+            "{query:?}: the chassis at {z} m, the geometry puts it at {want} m"
+        );
+    }
+}
+
 fn step(world: &mut SoilWorld) {
     let plugin = world.plugin.as_mut().unwrap();
     plugin.step_world(&mut world.physics, &(), &());

@@ -82,8 +82,8 @@ pub use terramech;
 
 use rapier3d::prelude::ColliderHandle;
 pub use vehicle::{
-    RaycastWheel, RaycastWheelBuilder, RaycastWheelTelemetry, SoilVehicle, SoilVehicleHandle,
-    SoilVehicleSet, Suspension,
+    GroundQuery, RaycastWheel, RaycastWheelBuilder, RaycastWheelTelemetry, SoilVehicle,
+    SoilVehicleHandle, SoilVehicleSet, Suspension,
 };
 pub use wheel::{ApplicationMode, Regularization, Wheel, WheelBuilder, WheelHandle, WheelSet};
 

@@ -3,11 +3,13 @@
 //! `DynamicRayCastVehicleController` (chassis connection point,
 //! suspension direction, axle, rest length, travel, stiffness, damping).
 //!
-//! Each wheel's contact is its cylinder's, against the colliders under it
-//! (the body wheels' query, so a wheel on a ridge or a kerb does not fall
-//! into a gap): on a soil collider it sinks by the model and meets the
-//! soil's reaction; on any other collider it is a rigid wheel with that
-//! collider's friction. The wheel is massless along its suspension, so the
+//! Each wheel finds its ground as its [`GroundQuery`] says: by default the
+//! ray along its suspension, as Rapier's controller does, whose hit's plane
+//! the wheel's cylinder meets; or the cylinder's own contact against the
+//! colliders around it (the body wheels' query), which rests on a ridge or
+//! a kerb's edge where a ray drops into the gap beside it. On a soil
+//! collider the wheel sinks by the model and meets the soil's reaction; on
+//! any other collider it is a rigid wheel with that collider's friction. The wheel is massless along its suspension, so the
 //! suspension carries what the soil bears at the wheel's sinkage.
 //!
 //! Before each Rapier step the wheels meet the chassis in the paper's
@@ -104,6 +106,25 @@ impl Suspension {
     }
 }
 
+/// How a ray-cast wheel finds the ground it stands on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum GroundQuery {
+    /// The first collider the ray along the suspension meets, within the
+    /// suspension's travel and the wheel's reach: the wheel's cylinder
+    /// meets the plane of the hit. The cheapest, and exact on any ground
+    /// flat across the wheel; a wheel over a gap narrower than itself drops
+    /// to the gap's floor. Where the ray meets nothing (or starts inside a
+    /// collider), the wheel falls back to [`GroundQuery::Cylinder`].
+    #[default]
+    Ray,
+    /// The surface nearest the hub among the colliders within the wheel's
+    /// reach, as a body wheel finds it: the wheel rests on the edges of a
+    /// gap narrower than itself and climbs a kerb's edge. It costs a point
+    /// projection onto every collider near the wheel (on a heightfield,
+    /// every triangle within reach).
+    Cylinder,
+}
+
 /// Builds a [`RaycastWheel`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[must_use = "a builder does nothing until `build` is called"]
@@ -117,6 +138,7 @@ pub struct RaycastWheelBuilder {
     inertia: f32,
     grousers: Option<terramech::Grousers>,
     tabulated: bool,
+    ground_query: GroundQuery,
 }
 
 impl RaycastWheelBuilder {
@@ -142,6 +164,7 @@ impl RaycastWheelBuilder {
             inertia,
             grousers: None,
             tabulated: true,
+            ground_query: GroundQuery::Ray,
         }
     }
 
@@ -174,6 +197,12 @@ impl RaycastWheelBuilder {
     /// need no table.
     pub fn tabulated(mut self, tabulated: bool) -> Self {
         self.tabulated = tabulated;
+        self
+    }
+
+    /// How the wheel finds its ground (default [`GroundQuery::Ray`]).
+    pub fn ground_query(mut self, ground_query: GroundQuery) -> Self {
+        self.ground_query = ground_query;
         self
     }
 
@@ -229,6 +258,7 @@ impl RaycastWheelBuilder {
             sinkage: None,
             traction_slope: None,
             tabulated: self.tabulated,
+            ground_query: self.ground_query,
             table: None,
             telemetry: RaycastWheelTelemetry::default(),
         })
@@ -279,6 +309,7 @@ pub struct RaycastWheel {
     /// wheel stays near where it was taken.
     pub(crate) traction_slope: Option<crate::step::TractionSlope>,
     pub(crate) tabulated: bool,
+    pub(crate) ground_query: GroundQuery,
     /// The index of the table of the soil it last touched among the
     /// plugin's, when tabulated.
     pub(crate) table: Option<usize>,

@@ -11,7 +11,7 @@ use super::forces::{self, ForcePair, SavedForces};
 use super::query::{self, ContactFrame, WheelShape};
 use super::state::Kinematics;
 use crate::telemetry::{ComponentTelemetry, ReactionComponent, WheelTelemetry};
-use crate::vehicle::{RaycastWheel, RaycastWheelTelemetry, SoilVehicle};
+use crate::vehicle::{GroundQuery, RaycastWheel, RaycastWheelTelemetry, SoilVehicle};
 use crate::wheel::{ApplicationMode, Regularization};
 
 /// The least cosine between the suspension and the ground's normal that
@@ -44,6 +44,11 @@ const SPIN_ROW_ITERATIONS: usize = 1;
 /// halves the distance to the balance (the stiffness estimate is at most
 /// about twice the law's slope).
 const FIRST_CONTACT_ITERATIONS: usize = 6;
+
+/// Bisections of the suspension's travel that find where a wheel coming
+/// down starts to touch the surface nearest its hub: to a thousandth of
+/// the travel.
+const TOUCH_BISECTIONS: usize = 10;
 
 /// The ground a wheel's cylinder touches at a hub position.
 struct Ground {
@@ -558,8 +563,8 @@ pub(crate) fn apply(
 }
 
 /// The deepest ground the wheel's cylinder touches centred at `centre_ws`.
-/// The ground a ray along the suspension meets, as Rapier's ray-cast
-/// controller finds it, and the wheel's contact with the hit's plane at
+/// The ground a ray along the suspension meets ([`GroundQuery::Ray`]), as
+/// Rapier's ray-cast controller finds it, and the wheel's contact with the hit's plane at
 /// the first of the suspension `lengths` at which it touches it. None
 /// when the ray meets nothing, or starts inside what it meets (a chassis
 /// sunk into the ground), for [`ground_at`]'s search around the hub.
@@ -597,7 +602,7 @@ fn ground_along(
 }
 
 /// The ground a wheel's cylinder touches at a hub position, from the
-/// surface nearest the hub.
+/// surface nearest the hub ([`GroundQuery::Cylinder`]).
 fn ground_at(
     centre_ws: Vector,
     axle_ws: Vector,
@@ -721,33 +726,37 @@ fn suspend(
         };
         None
     };
-    let ground = ground_along(
-        top_ws,
-        direction_ws,
-        [l_prev, l_max],
-        axle_ws,
-        shape,
-        context,
-        queries,
-    )
-    .or_else(|| {
-        ground_at(
-            top_ws + direction_ws * l_prev,
+    let cylinder = || {
+        let at = |l: f32| ground_at(top_ws + direction_ws * l, axle_ws, shape, context, queries);
+        at(l_prev).or_else(|| {
+            // Touching at full travel but not at the last length: the
+            // nearest surface's plane, found that deep, does not say where
+            // the wheel meets an edge (a gap's, a kerb's), so the length at
+            // which it starts to touch is bracketed first.
+            let (mut free, mut touching) = (l_prev, (l_max, at(l_max)?));
+            for _ in 0..TOUCH_BISECTIONS {
+                let l = 0.5 * (free + touching.0);
+                match at(l) {
+                    Some(ground) => touching = (l, ground),
+                    None => free = l,
+                }
+            }
+            Some(touching.1)
+        })
+    };
+    let ground = match wheel.ground_query {
+        GroundQuery::Ray => ground_along(
+            top_ws,
+            direction_ws,
+            [l_prev, l_max],
             axle_ws,
             shape,
             context,
             queries,
         )
-    })
-    .or_else(|| {
-        ground_at(
-            top_ws + direction_ws * l_max,
-            axle_ws,
-            shape,
-            context,
-            queries,
-        )
-    });
+        .or_else(cylinder),
+        GroundQuery::Cylinder => cylinder(),
+    };
     let Some(ground) = ground else {
         return airborne(wheel, brake(spin));
     };
