@@ -17,7 +17,7 @@ use wide::f32x8;
 use crate::contact::{ContactAnswer, ContactState, wong_reece_answer};
 use crate::soil::WongReeceSoil;
 use crate::wheel::Wheel;
-use crate::wong_reece::{SideSlip, WongReeceResultants};
+use crate::wong_reece::{ContactAngles, SideSlip, WongReeceResultants};
 
 /// Cells along sqrt(z / r), sign(i) sqrt(|i|) and sqrt(beta / beta_max).
 const CELLS: [usize; 3] = [96, 96, 48];
@@ -25,8 +25,21 @@ const CELLS: [usize; 3] = [96, 96, 48];
 const FIELDS: usize = 8;
 /// Nodes along each axis.
 const NODES: [usize; 3] = [CELLS[0] + 1, CELLS[1] + 1, CELLS[2] + 1];
-/// The index steps between a node and its neighbours along each axis.
-const STRIDES: [usize; 3] = [NODES[1] * NODES[2], NODES[2], 1];
+/// The nodes are stored in tiles of 4 x 4 x 4, so that a cell's corners
+/// are a few cache lines apart rather than a sinkage layer (150 KiB).
+const TILE: usize = 4;
+const TILES: [usize; 3] = [
+    NODES[0].div_ceil(TILE),
+    NODES[1].div_ceil(TILE),
+    NODES[2].div_ceil(TILE),
+];
+const TILE_NODES: usize = TILE * TILE * TILE;
+
+/// Where node `k` is stored.
+fn slot(k: [usize; 3]) -> usize {
+    let (t, l) = (k.map(|c| c / TILE), k.map(|c| c % TILE));
+    ((t[0] * TILES[1] + t[1]) * TILES[2] + t[2]) * TILE_NODES + (l[0] * TILE + l[1]) * TILE + l[2]
+}
 
 /// The largest slip angle tabulated, atan([`SideSlip::TAN_MAX`]) \[rad\].
 fn beta_max() -> f64 {
@@ -44,8 +57,9 @@ fn beta_max() -> f64 {
 /// the quadrature's 1e-4 integrates the law instead.
 ///
 /// Memory: 32 B per node, computed on first use (one quadrature, 0.4-1.5
-/// us); the 461 041 nodes take 14 MiB, reserved as untouched zero pages
-/// of which a wheel commits those around the states it visits.
+/// us); the 461 041 nodes take 16 MiB in their tiles, reserved as
+/// untouched zero pages of which a wheel commits those around the states
+/// it visits.
 ///
 /// ```
 /// use terramech::{ContactTable, Preset, SideSlip, Wheel};
@@ -67,10 +81,32 @@ pub struct ContactTable {
     /// The nodes in sinkage-slip-side order, [`FIELDS`] values each.
     nodes: Vec<f32>,
     filled: Vec<bool>,
-    /// The sidewall bulldozing at each sinkage node, which depends on the
-    /// arc alone: its cohesive part and its weight's part per unit gravity
-    /// \[N, N s^2/m\].
-    bulldozing: Box<[(f64, f64)]>,
+    /// What depends on the sinkage alone, at each sinkage node.
+    arcs: Box<[ContactArc]>,
+}
+
+/// The contact arc at a sinkage: its entry and exit angles \[rad\] and
+/// the sidewall bulldozing over it, its cohesive part and its weight's
+/// part per unit gravity \[N, N s^2/m\].
+#[derive(Debug, Clone, Copy)]
+struct ContactArc {
+    theta_f: f64,
+    theta_r: f64,
+    bulldozing: f64,
+    bulldozing_per_gravity: f64,
+}
+
+impl ContactArc {
+    /// `self` moved a fraction `t` of the way to `next`.
+    fn towards(self, next: ContactArc, t: f64) -> ContactArc {
+        let lerp = |a: f64, b: f64| a + t * (b - a);
+        ContactArc {
+            theta_f: lerp(self.theta_f, next.theta_f),
+            theta_r: lerp(self.theta_r, next.theta_r),
+            bulldozing: lerp(self.bulldozing, next.bulldozing),
+            bulldozing_per_gravity: lerp(self.bulldozing_per_gravity, next.bulldozing_per_gravity),
+        }
+    }
 }
 
 impl std::fmt::Debug for ContactTable {
@@ -96,7 +132,7 @@ impl Clone for ContactTable {
             wheel: self.wheel,
             nodes,
             filled: self.filled.clone(),
-            bulldozing: self.bulldozing.clone(),
+            arcs: self.arcs.clone(),
         }
     }
 }
@@ -119,24 +155,24 @@ impl ContactTable {
 
     /// The law of `soil` for `wheel`; no node is computed yet.
     pub fn new(soil: WongReeceSoil, wheel: Wheel) -> Self {
-        let nodes = NODES.iter().product::<usize>();
-        let bulldozing = (0..=CELLS[0])
+        let nodes = TILES.iter().product::<usize>() * TILE_NODES;
+        let arcs = (0..=CELLS[0])
             .map(|k| {
                 let z = Self::sinkage_at(&wheel, k);
                 let at = |gravity| {
-                    soil.resultants_with_side_slip(
-                        &wheel,
-                        z,
-                        0.0,
-                        SideSlip {
-                            tan_angle: 0.0,
-                            gravity,
-                        },
-                    )
-                    .bulldozing
+                    let side = SideSlip {
+                        tan_angle: 0.0,
+                        gravity,
+                    };
+                    soil.resultants_with_side_slip(&wheel, z, 0.0, side)
                 };
-                let cohesive = at(0.0);
-                (cohesive, at(1.0) - cohesive)
+                let (weightless, weighing) = (at(0.0), at(1.0));
+                ContactArc {
+                    theta_f: weightless.angles.theta_f,
+                    theta_r: weightless.angles.theta_r,
+                    bulldozing: weightless.bulldozing,
+                    bulldozing_per_gravity: weighing.bulldozing - weightless.bulldozing,
+                }
             })
             .collect();
         Self {
@@ -146,7 +182,7 @@ impl ContactTable {
             // nodes are filled.
             nodes: vec![0.0; nodes * FIELDS],
             filled: vec![false; nodes],
-            bulldozing,
+            arcs,
         }
     }
 
@@ -171,7 +207,7 @@ impl ContactTable {
         let filled = self.filled.iter().filter(|&&f| f).count();
         filled * FIELDS * std::mem::size_of::<f32>()
             + self.filled.len()
-            + self.bulldozing.len() * std::mem::size_of::<(f64, f64)>()
+            + self.arcs.len() * std::mem::size_of::<ContactArc>()
     }
 
     /// The contact law in `state`, as [`crate::Model::contact`] gives it
@@ -186,17 +222,28 @@ impl ContactTable {
     /// The resultants at `sinkage` \[m\] (held to [0, r]), `slip` \[-\]
     /// (held to [-1, 1]) and `side` slip, as
     /// [`WongReeceSoil::resultants_with_side_slip`] gives them, from the
-    /// table; the contact angles are computed, not tabulated.
+    /// table.
     pub fn resultants(&mut self, sinkage: f64, slip: f64, side: SideSlip) -> WongReeceResultants {
-        let angles = self.soil.contact_angles(&self.wheel, sinkage, slip);
+        let tan = side.tan_held();
+        let place = self.place(sinkage, slip, tan.abs());
+        let (k, t) = (place.cell[0], f64::from(place.fraction[0]));
+        let arc = self.arcs[k].towards(self.arcs[k + 1], t);
+        let slip = slip.clamp(-1.0, 1.0);
+        let angles = ContactAngles {
+            theta_f: arc.theta_f,
+            theta_m: self
+                .soil
+                .params()
+                .theta_m
+                .theta_m(slip, arc.theta_f, arc.theta_r),
+            theta_r: arc.theta_r,
+        };
         if angles.theta_f <= 0.0 {
             return WongReeceResultants {
                 angles,
                 ..WongReeceResultants::default()
             };
         }
-        let tan = side.tan_held();
-        let place = self.place(sinkage, slip, tan.abs());
         let [
             f_sigma_x,
             f_sigma_z,
@@ -207,10 +254,7 @@ impl ContactTable {
             f_tau_y,
             _,
         ] = self.interpolate(&place).to_array().map(f64::from);
-        let (k, t) = (place.cell[0], f64::from(place.fraction[0]));
-        let (lo, hi) = (self.bulldozing[k], self.bulldozing[k + 1]);
-        let gravity = side.gravity.max(0.0);
-        let bulldozing = (lo.0 + t * (hi.0 - lo.0)) + gravity * (lo.1 + t * (hi.1 - lo.1));
+        let bulldozing = arc.bulldozing + side.gravity.max(0.0) * arc.bulldozing_per_gravity;
         let against = if side.tan_angle == 0.0 {
             0.0
         } else {
@@ -271,19 +315,23 @@ impl ContactTable {
         place
     }
 
-    /// The index of the cell's first corner, its eight corners computed.
-    fn corners(&mut self, cell: [usize; 3]) -> usize {
-        let first = cell[0] * STRIDES[0] + cell[1] * STRIDES[1] + cell[2];
-        for corner in 0..8 {
-            let d = [corner >> 2, (corner >> 1) & 1, corner & 1];
-            let index = first + d[0] * STRIDES[0] + d[1] * STRIDES[1] + d[2];
+    /// Where the cell's corners are stored, in sinkage-slip-side binary
+    /// order, each computed.
+    fn corners(&mut self, cell: [usize; 3]) -> [usize; 8] {
+        std::array::from_fn(|corner| {
+            let k = [
+                cell[0] + (corner >> 2),
+                cell[1] + ((corner >> 1) & 1),
+                cell[2] + (corner & 1),
+            ];
+            let index = slot(k);
             if !self.filled[index] {
-                let values = self.node([cell[0] + d[0], cell[1] + d[1], cell[2] + d[2]]);
+                let values = self.node(k);
                 self.nodes[index * FIELDS..(index + 1) * FIELDS].copy_from_slice(&values);
                 self.filled[index] = true;
             }
-        }
-        first
+            index
+        })
     }
 
     /// The tabulated resultants at node `k`, the bulldozing left out.
@@ -310,7 +358,7 @@ impl ContactTable {
     }
 
     fn interpolate(&mut self, place: &Place) -> f32x8 {
-        let first = self.corners(place.cell);
+        let corners = self.corners(place.cell);
         let [f0, f1, f2] = place.fraction.map(f32x8::splat);
         let nodes = &self.nodes;
         let node = |i: usize| {
@@ -321,8 +369,8 @@ impl ContactTable {
             f32x8::from(values)
         };
         let at = |d0: usize, d1: usize| {
-            let i = first + d0 * STRIDES[0] + d1 * STRIDES[1];
-            let (a, b) = (node(i), node(i + 1));
+            let i = d0 * 4 + d1 * 2;
+            let (a, b) = (node(corners[i]), node(corners[i + 1]));
             a + (b - a) * f2
         };
         let along = |d0: usize| {

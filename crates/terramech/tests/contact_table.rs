@@ -19,7 +19,8 @@ fn forces(r: &WongReeceResultants, radius: f64) -> [f64; 7] {
 
 /// The largest difference of a force, over the normal stress's vertical
 /// resultant (the load scale), across sinkages in `depths` (fractions of
-/// the radius), every slip and slip angles up to 60 degrees either way.
+/// the radius), every slip and slip angles up to 60 degrees either way;
+/// the contact angles are checked within 1e-4 rad on the way.
 fn worst(preset: Preset, gravity: f64, depths: (f64, f64)) -> f64 {
     let wheel = Wheel::paper();
     let soil = preset.soil().wong_reece.unwrap();
@@ -39,6 +40,15 @@ fn worst(preset: Preset, gravity: f64, depths: (f64, f64)) -> f64 {
                 let exact = soil.resultants_with_side_slip(&wheel, z, slip, side);
                 let got = table.resultants(z, slip, side);
                 let scale = exact.f_sigma_z;
+                let (a, b) = (got.angles, exact.angles);
+                let angle = (a.theta_f - b.theta_f)
+                    .abs()
+                    .max((a.theta_m - b.theta_m).abs())
+                    .max((a.theta_r - b.theta_r).abs());
+                assert!(
+                    angle < 1e-4,
+                    "{preset:?}: the arc's angles {a:?} against {b:?}"
+                );
                 for (g, e) in forces(&got, wheel.radius())
                     .iter()
                     .zip(forces(&exact, wheel.radius()))
