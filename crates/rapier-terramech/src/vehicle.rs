@@ -9,8 +9,9 @@
 //! colliders around it (the body wheels' query), which rests on a ridge or
 //! a kerb's edge where a ray drops into the gap beside it. On a soil
 //! collider the wheel sinks by the model and meets the soil's reaction; on
-//! any other collider it is a rigid wheel with that collider's friction. The wheel is massless along its suspension, so the
-//! suspension carries what the soil bears at the wheel's sinkage.
+//! any other collider it is a rigid wheel with that collider's friction.
+//! The wheel is massless along its suspension, so the suspension carries
+//! what the soil bears at the wheel's sinkage.
 //!
 //! Before each Rapier step the wheels meet the chassis in the paper's
 //! bounded rows, solved by projected Gauss-Seidel over all the vehicle's
@@ -113,8 +114,9 @@ pub enum GroundQuery {
     /// suspension's travel and the wheel's reach: the wheel's cylinder
     /// meets the plane of the hit. The cheapest, and exact on any ground
     /// flat across the wheel; a wheel over a gap narrower than itself drops
-    /// to the gap's floor. Where the ray meets nothing (or starts inside a
-    /// collider), the wheel falls back to [`GroundQuery::Cylinder`].
+    /// to the gap's floor. Where the ray meets nothing, starts inside a
+    /// collider or meets a plane the wheel does not reach (a wheel in the
+    /// air), the wheel falls back to [`GroundQuery::Cylinder`].
     #[default]
     Ray,
     /// The surface nearest the hub among the colliders within the wheel's
@@ -193,8 +195,7 @@ impl RaycastWheelBuilder {
     /// of per soil and wheel size met, within
     /// [`terramech::ContactTable::TOLERANCE`] of the quadrature at a
     /// fraction of its cost, or integrates the law every step, as body
-    /// wheels do. Cone-index soils are closed-form and
-    /// need no table.
+    /// wheels do. Cone-index soils are closed-form and need no table.
     pub fn tabulated(mut self, tabulated: bool) -> Self {
         self.tabulated = tabulated;
         self

@@ -78,7 +78,7 @@ fn beta_max() -> f64 {
 pub struct ContactTable {
     soil: WongReeceSoil,
     wheel: Wheel,
-    /// The nodes in sinkage-slip-side order, [`FIELDS`] values each.
+    /// The nodes in their tiles ([`slot`]), [`FIELDS`] values each.
     nodes: Vec<f32>,
     filled: Vec<bool>,
     /// What depends on the sinkage alone, at each sinkage node.

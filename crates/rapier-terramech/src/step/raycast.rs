@@ -562,12 +562,12 @@ pub(crate) fn apply(
     }
 }
 
-/// The deepest ground the wheel's cylinder touches centred at `centre_ws`.
 /// The ground a ray along the suspension meets ([`GroundQuery::Ray`]), as
-/// Rapier's ray-cast controller finds it, and the wheel's contact with the hit's plane at
-/// the first of the suspension `lengths` at which it touches it. None
-/// when the ray meets nothing, or starts inside what it meets (a chassis
-/// sunk into the ground), for [`ground_at`]'s search around the hub.
+/// Rapier's ray-cast controller finds it, and the wheel's contact with the
+/// hit's plane at the first of the suspension `lengths` at which it
+/// touches it. None when the ray meets nothing, starts inside what it
+/// meets (a chassis sunk into the ground) or meets a plane the wheel does
+/// not reach, for [`ground_at`]'s search around the hub.
 fn ground_along(
     top_ws: Vector,
     direction_ws: Vector,
