@@ -258,6 +258,7 @@ impl RaycastWheelBuilder {
             suspension_length: self.suspension.rest_length,
             sinkage: None,
             traction_slope: None,
+            held: None,
             tabulated: self.tabulated,
             ground_query: self.ground_query,
             table: None,
@@ -309,6 +310,9 @@ pub struct RaycastWheel {
     /// The traction's slope the step last evaluated, reused while the
     /// wheel stays near where it was taken.
     pub(crate) traction_slope: Option<crate::step::TractionSlope>,
+    /// What its rows along the ground held at the last step's end, the
+    /// next step's first guess; None after a step off the ground.
+    pub(crate) held: Option<crate::step::HeldRows>,
     pub(crate) tabulated: bool,
     pub(crate) ground_query: GroundQuery,
     /// The index of the table of the soil it last touched among the

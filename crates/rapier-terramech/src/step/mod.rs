@@ -31,7 +31,7 @@ use web_time::Instant;
 use rapier3d::prelude::*;
 
 pub(crate) use joints::WheelJoints;
-pub(crate) use raycast::TractionSlope;
+pub(crate) use raycast::{HeldRows, TractionSlope};
 pub(crate) use rows::Row;
 use rows::YieldMemory;
 

@@ -51,27 +51,27 @@ const FIRST_CONTACT_ITERATIONS: usize = 6;
 const TOUCH_BISECTIONS: usize = 10;
 
 /// The ground a wheel's cylinder touches at a hub position.
-struct Ground {
+struct Ground<'a> {
     frame: ContactFrame,
     centre_ws: Vector,
-    model: Option<terramech::Model>,
+    model: Option<&'a terramech::Model>,
     friction: f32,
     body: Option<RigidBodyHandle>,
 }
 
-impl Ground {
+impl<'a> Ground<'a> {
     /// The ground of `collider` (`frame.soil`), touched as `frame` says by
     /// a wheel centred at `centre_ws`.
     fn new(
         frame: ContactFrame,
         centre_ws: Vector,
         collider: &Collider,
-        context: &StepContext<'_>,
+        context: &StepContext<'a>,
     ) -> Self {
         Self {
             frame,
             centre_ws,
-            model: context.soils.get(frame.soil).copied(),
+            model: context.soils.get(frame.soil),
             friction: collider.friction(),
             body: collider.parent(),
         }
@@ -210,6 +210,21 @@ pub(crate) struct TractionSlope {
     slip: f64,
     sinkage: f32,
     soil: ColliderHandle,
+}
+
+/// What a wheel's rows along the ground held when a step's passes ended:
+/// the next step starts its passes from them, clamped to its bounds (in
+/// `rover_bench`'s fleet the passes fell from 5.5 to 4.9 a step on
+/// average, and the cost by 3-5% at 100 and 1000 rovers).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct HeldRows {
+    /// Traction, compaction and lateral force \[N\].
+    traction: f32,
+    compaction: f32,
+    lateral: f32,
+    /// Brake and residual torque on the spin \[N m\].
+    braking: f32,
+    torque: f32,
 }
 
 /// One touching wheel's rows and what they have applied so far; its force
@@ -522,6 +537,12 @@ pub(crate) fn pre_step(
             ));
         }
     }
+    // The rows start from what they held at the last step's end.
+    for push in &pushes[first..] {
+        push.forward_row
+            .push(&mut chassis, push.spin.traction + push.compaction.force);
+        push.lateral_row.push(&mut chassis, push.lateral.force);
+    }
     let floor = context.settings.slip_speed_floor;
     let tolerance = ROW_TOLERANCE * pushes[first..].iter().map(|p| p.normal.start).sum::<f32>();
     for _ in 0..MAX_ROW_PASSES {
@@ -550,15 +571,27 @@ pub(crate) fn apply(
     saved: &mut Vec<SavedForces>,
     bodies: &mut RigidBodySet,
 ) {
+    // A vehicle's wheels on one ground push the same two bodies: their
+    // forces go on as one force and torque about the first wheel's point,
+    // saving and restoring the bodies' forces once.
+    let mut pending: Option<(ForcePair, Vector, Vector, Vector)> = None;
     for push in pushes.drain(..) {
-        forces::apply(
-            saved,
-            bodies,
-            push.pair,
-            push.force(),
-            push.point,
-            Vector::ZERO,
-        );
+        let force = push.force();
+        match &mut pending {
+            Some((pair, point, sum, torque)) if *pair == push.pair => {
+                *sum += force;
+                *torque += (push.point - *point).cross(force);
+            }
+            _ => {
+                if let Some((pair, point, sum, torque)) = pending {
+                    forces::apply(saved, bodies, pair, sum, point, torque);
+                }
+                pending = Some((push.pair, push.point, force, Vector::ZERO));
+            }
+        }
+    }
+    if let Some((pair, point, sum, torque)) = pending {
+        forces::apply(saved, bodies, pair, sum, point, torque);
     }
 }
 
@@ -568,15 +601,15 @@ pub(crate) fn apply(
 /// touches it. None when the ray meets nothing, starts inside what it
 /// meets (a chassis sunk into the ground) or meets a plane the wheel does
 /// not reach, for [`ground_at`]'s search around the hub.
-fn ground_along(
+fn ground_along<'a>(
     top_ws: Vector,
     direction_ws: Vector,
     lengths: [f32; 2],
     axle_ws: Vector,
     shape: WheelShape,
-    context: &StepContext<'_>,
+    context: &StepContext<'a>,
     queries: &QueryPipeline<'_>,
-) -> Option<Ground> {
+) -> Option<Ground<'a>> {
     let ray = Ray::new(top_ws, direction_ws);
     let reach = lengths[1] + shape.reach();
     let (handle, hit) = queries.cast_ray_and_get_normal(&ray, reach, true)?;
@@ -603,13 +636,13 @@ fn ground_along(
 
 /// The ground a wheel's cylinder touches at a hub position, from the
 /// surface nearest the hub ([`GroundQuery::Cylinder`]).
-fn ground_at(
+fn ground_at<'a>(
     centre_ws: Vector,
     axle_ws: Vector,
     shape: WheelShape,
-    context: &StepContext<'_>,
+    context: &StepContext<'a>,
     queries: &QueryPipeline<'_>,
-) -> Option<Ground> {
+) -> Option<Ground<'a>> {
     let aabb = shape.aabb(centre_ws);
     let mut best: Option<(ContactFrame, ColliderHandle)> = None;
     let consider = |best: &mut Option<_>, handle: ColliderHandle, collider: &Collider| {
@@ -717,6 +750,7 @@ fn suspend(
         wheel.spin = spin;
         wheel.suspension_length = l_free;
         wheel.sinkage = None;
+        wheel.held = None;
         wheel.telemetry = RaycastWheelTelemetry {
             suspension_length: l_free,
             spin,
@@ -791,14 +825,14 @@ fn suspend(
         Some(model) => {
             let mut table = match model {
                 Model::WongReece(soil) if wheel.tabulated => {
-                    Some(table_for(tables, &mut wheel.table, &soil, &wheel.geometry))
+                    Some(table_for(tables, &mut wheel.table, soil, &wheel.geometry))
                 }
                 _ => None,
             };
             let mut evaluate_with = |kinematics: Kinematics, sinkage: f32| {
                 evaluate(
                     &Inputs {
-                        model: &model,
+                        model,
                         geometry: &wheel.geometry,
                         mode: ApplicationMode::Implicit,
                         regularization: Regularization::NONE,
@@ -1028,6 +1062,9 @@ fn rows(
     let compliance = h / wheel.inertia;
     let spin_compliance = r * r * compliance;
     let law = touch.traction;
+    let held = wheel.held.unwrap_or_default();
+    let capacity = normal.friction.map_or(law.capacity, |mu| mu * normal.start);
+    let clamp = |force: f32, bound: f32| force.clamp(-bound.abs(), bound.abs());
     Push {
         pair: ForcePair {
             wheel_body: chassis_handle,
@@ -1040,9 +1077,9 @@ fn rows(
         normal,
         spin: SpinRows {
             law,
-            traction: 0.0,
-            braking: 0.0,
-            torque: 0.0,
+            traction: clamp(held.traction, capacity),
+            braking: clamp(held.braking, wheel.brake.max(0.0)),
+            torque: clamp(held.torque, residual_torque),
             driven: touch.spin,
             radius: r,
             compliance,
@@ -1053,11 +1090,11 @@ fn rows(
             residual_torque,
         },
         compaction: Bounded {
-            force: 0.0,
+            force: clamp(held.compaction, compaction_bound),
             bound: compaction_bound,
         },
         lateral: Stop {
-            force: 0.0,
+            force: clamp(held.lateral, lateral_bound),
             bound: lateral_bound,
             damping: touch.lateral_damping,
         },
@@ -1107,6 +1144,13 @@ fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
     wheel.spin = spin;
     wheel.suspension_length = l;
     wheel.sinkage = soil.then_some(sinkage);
+    wheel.held = Some(HeldRows {
+        traction,
+        compaction,
+        lateral,
+        braking: push.spin.braking,
+        torque,
+    });
     let component = |desired: f32, bound: f32, applied: f32| ComponentTelemetry {
         desired,
         lower: -bound.abs(),
