@@ -11,7 +11,7 @@ use crate::slip::Slip;
 use crate::soil::{ConeIndexSoil, WongReeceSoil};
 use crate::steady::Model;
 use crate::wheel::Wheel;
-use crate::wong_reece::{SideSlip, WongReeceResultants};
+use crate::wong_reece::{ContactAngles, SideSlip, WongReeceResultants};
 
 /// One wheel's state against the soil, as the contact law reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,7 +129,8 @@ impl Model {
                 wong_reece_answer(soil, wheel, state, |sinkage, slip, side| {
                     // f32 lanes: an engine's constraints are f32 at best,
                     // and the integrals then cost about half.
-                    soil.resultants_with_side_slip_f32(wheel, sinkage, slip, side)
+                    let resultants = soil.resultants_with_side_slip_f32(wheel, sinkage, slip, side);
+                    (resultants, ArcSines::of(&resultants.angles))
                 })
             }
             Model::ConeIndex(soil, decomposition) => cone_index(soil, *decomposition, wheel, state),
@@ -144,17 +145,35 @@ fn full_slip_ratio(slip: Slip) -> f64 {
     if slip.ratio < 0.0 { -1.0 } else { 1.0 }
 }
 
+/// The sines of a contact arc's entry and exit angles.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArcSines {
+    pub sin_f: f64,
+    pub sin_r: f64,
+}
+
+impl ArcSines {
+    pub(crate) fn of(angles: &ContactAngles) -> Self {
+        Self {
+            sin_f: angles.theta_f.sin(),
+            sin_r: angles.theta_r.sin(),
+        }
+    }
+}
+
 /// The Wong-Reece law in `state` from `resultants_at` a a sinkage \[m\],
-/// slip and side slip: the quadrature's, or a [`crate::ContactTable`]'s.
+/// slip and side slip, with the arc's sines: the quadrature's, or a
+/// [`crate::ContactTable`]'s (which tabulates the sines with the arc, where
+/// three sines cost as much as its lookup).
 pub(crate) fn wong_reece_answer(
     soil: &WongReeceSoil,
     wheel: &Wheel,
     state: &ContactState,
-    mut resultants_at: impl FnMut(f64, f64, SideSlip) -> WongReeceResultants,
+    mut resultants_at: impl FnMut(f64, f64, SideSlip) -> (WongReeceResultants, ArcSines),
 ) -> ContactAnswer {
     let r = wheel.radius();
     let (sinkage, slip) = (state.sinkage, state.slip);
-    let resultants = resultants_at(sinkage, slip.ratio, state.side);
+    let (resultants, sines) = resultants_at(sinkage, slip.ratio, state.side);
     let desired = resultants.equivalent(r).mirrored(slip.direction);
     let full_slip = if state.full_slip {
         let straight = SideSlip {
@@ -162,6 +181,7 @@ pub(crate) fn wong_reece_answer(
             ..state.side
         };
         resultants_at(sinkage, full_slip_ratio(slip), straight)
+            .0
             .equivalent(r)
             .mirrored(slip.direction)
     } else {
@@ -173,7 +193,6 @@ pub(crate) fn wong_reece_answer(
     } else {
         0.0
     };
-    let angles = resultants.angles;
     // F_n grows as z^(n + 1/2) at shallow sinkage and more slowly deeper
     // down.
     let exponent = soil.params().n + 0.5;
@@ -189,8 +208,9 @@ pub(crate) fn wong_reece_answer(
             force: normal,
             stiffness,
             exponent,
-            rate_damping: soil.damping_r() * wheel.width() * angles.patch_length(r),
-            relaxation_length: r * angles.theta_f.sin(),
+            // The patch's length, r (sin theta_f - sin theta_r).
+            rate_damping: soil.damping_r() * wheel.width() * r * (sines.sin_f - sines.sin_r),
+            relaxation_length: r * sines.sin_f,
         }),
         lateral: resultants.fy(),
         lateral_capacity: resultants.lateral_capacity(),

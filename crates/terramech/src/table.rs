@@ -14,7 +14,7 @@
 
 use wide::f32x8;
 
-use crate::contact::{ContactAnswer, ContactState, wong_reece_answer};
+use crate::contact::{ArcSines, ContactAnswer, ContactState, wong_reece_answer};
 use crate::soil::WongReeceSoil;
 use crate::wheel::Wheel;
 use crate::wong_reece::{ContactAngles, SideSlip, WongReeceResultants};
@@ -86,12 +86,14 @@ pub struct ContactTable {
 }
 
 /// The contact arc at a sinkage: its entry and exit angles \[rad\] and
-/// the sidewall bulldozing over it, its cohesive part and its weight's
-/// part per unit gravity \[N, N s^2/m\].
+/// their sines, and the sidewall bulldozing over it, its cohesive part
+/// and its weight's part per unit gravity \[N, N s^2/m\].
 #[derive(Debug, Clone, Copy)]
 struct ContactArc {
     theta_f: f64,
     theta_r: f64,
+    sin_f: f64,
+    sin_r: f64,
     bulldozing: f64,
     bulldozing_per_gravity: f64,
 }
@@ -103,6 +105,8 @@ impl ContactArc {
         ContactArc {
             theta_f: lerp(self.theta_f, next.theta_f),
             theta_r: lerp(self.theta_r, next.theta_r),
+            sin_f: lerp(self.sin_f, next.sin_f),
+            sin_r: lerp(self.sin_r, next.sin_r),
             bulldozing: lerp(self.bulldozing, next.bulldozing),
             bulldozing_per_gravity: lerp(self.bulldozing_per_gravity, next.bulldozing_per_gravity),
         }
@@ -167,9 +171,12 @@ impl ContactTable {
                     soil.resultants_with_side_slip(&wheel, z, 0.0, side)
                 };
                 let (weightless, weighing) = (at(0.0), at(1.0));
+                let sines = ArcSines::of(&weightless.angles);
                 ContactArc {
                     theta_f: weightless.angles.theta_f,
                     theta_r: weightless.angles.theta_r,
+                    sin_f: sines.sin_f,
+                    sin_r: sines.sin_r,
                     bulldozing: weightless.bulldozing,
                     bulldozing_per_gravity: weighing.bulldozing - weightless.bulldozing,
                 }
@@ -215,7 +222,7 @@ impl ContactTable {
     pub fn contact(&mut self, state: &ContactState) -> ContactAnswer {
         let (soil, wheel) = (self.soil, self.wheel);
         wong_reece_answer(&soil, &wheel, state, |sinkage, slip, side| {
-            self.resultants(sinkage, slip, side)
+            self.resultants_and_sines(sinkage, slip, side)
         })
     }
 
@@ -224,6 +231,15 @@ impl ContactTable {
     /// [`WongReeceSoil::resultants_with_side_slip`] gives them, from the
     /// table.
     pub fn resultants(&mut self, sinkage: f64, slip: f64, side: SideSlip) -> WongReeceResultants {
+        self.resultants_and_sines(sinkage, slip, side).0
+    }
+
+    fn resultants_and_sines(
+        &mut self,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+    ) -> (WongReeceResultants, ArcSines) {
         let tan = side.tan_held();
         let place = self.place(sinkage, slip, tan.abs());
         let (k, t) = (place.cell[0], f64::from(place.fraction[0]));
@@ -238,11 +254,16 @@ impl ContactTable {
                 .theta_m(slip, arc.theta_f, arc.theta_r),
             theta_r: arc.theta_r,
         };
+        let sines = ArcSines {
+            sin_f: arc.sin_f,
+            sin_r: arc.sin_r,
+        };
         if angles.theta_f <= 0.0 {
-            return WongReeceResultants {
+            let resultants = WongReeceResultants {
                 angles,
                 ..WongReeceResultants::default()
             };
+            return (resultants, sines);
         }
         let [
             f_sigma_x,
@@ -260,7 +281,7 @@ impl ContactTable {
         } else {
             -side.tan_angle.signum()
         };
-        WongReeceResultants {
+        let resultants = WongReeceResultants {
             f_sigma_x,
             f_sigma_z,
             f_tau_x,
@@ -272,7 +293,8 @@ impl ContactTable {
             f_bulldozing_y: against * bulldozing,
             bulldozing,
             angles,
-        }
+        };
+        (resultants, sines)
     }
 
     /// The sinkage of node `k` along the first axis \[m\].
@@ -298,7 +320,11 @@ impl ContactTable {
         let coordinates = [
             (sinkage / self.wheel.radius()).clamp(0.0, 1.0).sqrt(),
             0.5 * (slip.signum() * slip.abs().sqrt() + 1.0),
-            (tan_abs.atan() / beta_max()).clamp(0.0, 1.0).sqrt(),
+            // In f32, which places a state to 1e-7 of a cell, where f64's
+            // arc tangent cost 5% of the ray-cast fleet's step.
+            f64::from((tan_abs as f32).atan() / beta_max() as f32)
+                .clamp(0.0, 1.0)
+                .sqrt(),
         ];
         let mut place = Place {
             cell: [0; 3],

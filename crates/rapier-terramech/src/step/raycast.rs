@@ -236,12 +236,25 @@ pub(crate) struct Push {
     normal_row: Jacobian,
     forward_row: Jacobian,
     lateral_row: Jacobian,
+    /// How a newton on one row changes another's speed over the step
+    /// \[m/(N s)\]: the forward and lateral rows' under the normal's, and
+    /// the lateral's under the forward's.
+    coupling: RowCoupling,
     normal: NormalRow,
     spin: SpinRows,
     /// The compaction along the heading, solved with the traction, and the
     /// lateral row.
     compaction: Bounded,
     lateral: Stop,
+}
+
+/// The speed changes one row's force makes along the wheel's other rows
+/// (h J_a M^-1 J_b^T).
+#[derive(Debug, Clone, Copy)]
+struct RowCoupling {
+    forward_normal: f32,
+    lateral_normal: f32,
+    lateral_forward: f32,
 }
 
 /// A row's Jacobian on the chassis, a direction at a contact point, and
@@ -291,6 +304,11 @@ impl Jacobian {
     fn push(&self, chassis: &mut Chassis, force: f32) {
         chassis.predicted_linvel += self.linear_response * force;
         chassis.predicted_angvel += self.angular_response * force;
+    }
+
+    /// The speed change along this row per newton along `other`.
+    fn coupling(&self, other: &Jacobian) -> f32 {
+        self.linear.dot(other.linear_response) + self.angular.dot(other.angular_response)
     }
 }
 
@@ -371,17 +389,27 @@ impl Push {
     /// radius).
     fn relax(&mut self, chassis: &mut Chassis, floor: f32) -> f32 {
         let held = self.held();
-        let j = self.normal_row;
+        // The three rows share the chassis: their speeds are read once and
+        // moved by each other's force changes through the coupling, and
+        // the chassis is pushed once at the end.
+        let (normal_row, forward_row, lateral_row) =
+            (self.normal_row, self.forward_row, self.lateral_row);
+        let coupling = self.coupling;
+        let mut forward_speed = forward_row.speed(chassis);
+        let mut lateral_speed = lateral_row.speed(chassis);
+        let j = normal_row;
         let row = &mut self.normal;
         let v_free = j.speed(chassis) - row.force * j.compliance;
         let force = (row.base - row.slope * v_free).clamp(0.0, row.max);
-        j.push(chassis, force - row.force);
+        let normal_change = force - row.force;
+        forward_speed += coupling.forward_normal * normal_change;
+        lateral_speed += coupling.lateral_normal * normal_change;
         row.force = force;
         if let Some(mu) = row.friction {
             self.spin.law.capacity = mu * force;
             self.lateral.bound = mu * force;
         }
-        let j = self.forward_row;
+        let j = forward_row;
         let rows = &mut self.spin;
         let compaction = &mut self.compaction;
         let r = rows.radius;
@@ -391,7 +419,7 @@ impl Push {
         // other they trade force for many passes. Either the compaction
         // holds the chassis (the traction turns the spin alone) or it is
         // at its bound.
-        let u_free = j.speed(chassis) - old * j.compliance;
+        let u_free = forward_speed - old * j.compliance;
         for _ in 0..SPIN_ROW_ITERATIONS {
             let before = rows.spin_with(0.0, rows.braking, rows.torque);
             let held = rows.law.solve(r * before, &rows.spin_only);
@@ -420,17 +448,24 @@ impl Push {
                 stopping(turning, rows.stiffness, t_rr.abs())
             };
         }
-        j.push(chassis, rows.traction + compaction.force - old);
-        let (j, stop) = (self.lateral_row, &mut self.lateral);
+        let forward_change = rows.traction + compaction.force - old;
+        lateral_speed += coupling.lateral_forward * forward_change;
+        let (j, stop) = (lateral_row, &mut self.lateral);
         let total = if stop.damping > 0.0 {
-            let u_free = j.speed(chassis) - stop.force * j.compliance;
+            let u_free = lateral_speed - stop.force * j.compliance;
             -stop.damping * u_free / (1.0 + stop.damping * j.compliance)
         } else {
-            stop.force + stopping(j.speed(chassis), j.gain, f32::INFINITY)
+            stop.force + stopping(lateral_speed, j.gain, f32::INFINITY)
         }
         .clamp(-stop.bound, stop.bound);
-        j.push(chassis, total - stop.force);
+        let lateral_change = total - stop.force;
         stop.force = total;
+        chassis.predicted_linvel += normal_row.linear_response * normal_change
+            + forward_row.linear_response * forward_change
+            + lateral_row.linear_response * lateral_change;
+        chassis.predicted_angvel += normal_row.angular_response * normal_change
+            + forward_row.angular_response * forward_change
+            + lateral_row.angular_response * lateral_change;
         held.iter()
             .zip(self.held())
             .map(|(b, a)| (a - b).abs())
@@ -1052,7 +1087,11 @@ fn rows(
         .and_then(|b| bodies.get(b))
         .map_or(Vector::ZERO, |b| b.velocity_at_point(frame.point_ws));
     let row = |direction: Vector| Jacobian::new(chassis, direction, frame.point_ws, ground, h);
-    let (normal_row, forward_row) = (row(frame.normal_ws), row(frame.forward_ws));
+    let (normal_row, forward_row, lateral_row) = (
+        row(frame.normal_ws),
+        row(frame.forward_ws),
+        row(frame.lateral_ws),
+    );
     // F = (F_start - S h v_free) / (1 + S h^2 J M^-1 J^T).
     let mut normal = touch.normal;
     let damping = 1.0 / (1.0 + normal.stiffness * h * normal_row.compliance);
@@ -1073,7 +1112,12 @@ fn rows(
         point: frame.point_ws,
         normal_row,
         forward_row,
-        lateral_row: row(frame.lateral_ws),
+        lateral_row,
+        coupling: RowCoupling {
+            forward_normal: forward_row.coupling(&normal_row),
+            lateral_normal: lateral_row.coupling(&normal_row),
+            lateral_forward: lateral_row.coupling(&forward_row),
+        },
         normal,
         spin: SpinRows {
             law,
