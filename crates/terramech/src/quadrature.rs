@@ -77,13 +77,65 @@ pub(crate) const WEIGHTS_14: [f64; 14] = [
     0.01755973016587593,
 ];
 
+/// Gauss-Legendre nodes on [0, 1], 8 points, from Newton's iteration on
+/// P_8 in 50-digit arithmetic.
+pub(crate) const NODES_8: [f64; 8] = [
+    0.019855071751231884,
+    0.10166676129318664,
+    0.2372337950418355,
+    0.4082826787521751,
+    0.591717321247825,
+    0.7627662049581645,
+    0.8983332387068134,
+    0.9801449282487681,
+];
+
+/// The weights of [`NODES_8`].
+pub(crate) const WEIGHTS_8: [f64; 8] = [
+    0.05061426814518813,
+    0.11119051722668724,
+    0.15685332293894363,
+    0.181341891689181,
+    0.181341891689181,
+    0.15685332293894363,
+    0.11119051722668724,
+    0.05061426814518813,
+];
+
+/// The rules of a Wong-Reece integration: for a smooth piece of the arc,
+/// and for the two halves about theta_m mirrored onto each other.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rule {
+    pub piece: (&'static [f64], &'static [f64]),
+    pub mirrored: (&'static [f64], &'static [f64]),
+}
+
+impl Rule {
+    /// The rules every evaluation of the law uses (within 1e-4 of the
+    /// adaptive reference).
+    pub const FULL: Rule = Rule {
+        piece: (&NODES, &WEIGHTS),
+        mirrored: (&NODES_14, &WEIGHTS_14),
+    };
+    /// Half the nodes, for a [`crate::ContactTable`]'s nodes: the table's
+    /// interpolation, at 1e-2 of the load, is what bounds its error.
+    pub const TABLE: Rule = Rule {
+        piece: (&NODES_8, &WEIGHTS_8),
+        mirrored: (&NODES_8, &WEIGHTS_8),
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn rules_integrate_polynomials_of_degree_2n_minus_1_exactly() {
-        for (nodes, weights) in [(&NODES[..], &WEIGHTS[..]), (&NODES_14[..], &WEIGHTS_14[..])] {
+        for (nodes, weights) in [
+            (&NODES[..], &WEIGHTS[..]),
+            (&NODES_14[..], &WEIGHTS_14[..]),
+            (&NODES_8[..], &WEIGHTS_8[..]),
+        ] {
             for k in 0..2 * nodes.len() as i32 {
                 let q: f64 = nodes.iter().zip(weights).map(|(x, w)| w * x.powi(k)).sum();
                 let exact = 1.0 / f64::from(k + 1);

@@ -6,11 +6,15 @@
 //! The grid's coordinates follow where the resultants bend: sqrt(z / r),
 //! since F_n grows as z^(n + 1/2) from the surface; sign(i) sqrt(|i|) and
 //! sqrt(beta / beta_max), since the Janosi-Hanamoto shear saturates within
-//! a few shear moduli of zero slip and zero slip angle. The nodes are
-//! [`WongReeceSoil::resultants_with_side_slip_f32`] itself, each computed
-//! the first time a cell it is a corner of is read, into storage reserved
-//! zeroed at construction: the operating system commits only the pages of
-//! the states the wheels visit, and a filling table allocates nothing.
+//! a few shear moduli of zero slip and zero slip angle. The nodes are the
+//! integrals of [`WongReeceSoil::resultants_with_side_slip_f32`] by an
+//! 8-point rule instead of its 14 and 16, at half the cost of a node: the
+//! table's worst errors against the quadrature are the same to three
+//! digits with either (the interpolation's, `tests/contact_table.rs`).
+//! Each node is computed the first time a cell it is a corner of is read,
+//! into storage reserved zeroed at construction: the operating system
+//! commits only the pages of the states the wheels visit, and a filling
+//! table allocates nothing.
 
 use wide::f32x8;
 
@@ -56,8 +60,8 @@ fn beta_max() -> f64 {
 /// every Wong-Reece preset, Earth and Moon gravity). A wheel that needs
 /// the quadrature's 1e-4 integrates the law instead.
 ///
-/// Memory: 32 B per node, computed on first use (one quadrature, 0.4-1.5
-/// us); the 461 041 nodes take 16 MiB in their tiles, reserved as
+/// Memory: 32 B per node, computed on first use (one integration); the
+/// 461 041 nodes take 16 MiB in their tiles, reserved as
 /// untouched zero pages of which a wheel commits those around the states
 /// it visits.
 ///
@@ -150,10 +154,10 @@ struct Place {
 impl ContactTable {
     /// The interpolation's bound against the quadrature at sinkages of 10%
     /// to 60% of the radius, as a fraction of the load scale (the normal
-    /// stress's F_z): the worst measured is 8.8e-3 (heavy clay, braking).
+    /// stress's F_z): the worst measured is 6.9e-3 (heavy clay).
     pub const TOLERANCE: f64 = 1e-2;
     /// The bound at 3% to 10% of the radius, where the cells are coarser
-    /// against the resultants' growth: the worst measured is 2.6e-2 (the
+    /// against the resultants' growth: the worst measured is 2.2e-2 (the
     /// paper's Table 1 soil).
     pub const SHALLOW_TOLERANCE: f64 = 3e-2;
 
@@ -369,7 +373,7 @@ impl ContactTable {
         };
         let r = self
             .soil
-            .resultants_with_side_slip_f32(&self.wheel, sinkage, slip, side);
+            .resultants_for_table(&self.wheel, sinkage, slip, side);
         [
             r.f_sigma_x,
             r.f_sigma_z,

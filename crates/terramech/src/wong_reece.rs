@@ -17,7 +17,7 @@
 use wide::{f32x4, f64x2};
 
 use crate::lanes::Lanes;
-use crate::quadrature::{NODES, NODES_14, WEIGHTS, WEIGHTS_14};
+use crate::quadrature::Rule;
 use crate::reaction::GroundReaction;
 use crate::roots::brent;
 use crate::slip::Slip;
@@ -263,7 +263,7 @@ impl WongReeceSoil {
     /// assert!(r.fz() > 0.0 && r.fx() > 0.0 && r.t_tau > 0.0);
     /// ```
     pub fn resultants(&self, wheel: &Wheel, sinkage: f64, slip: f64) -> WongReeceResultants {
-        self.integrate::<f64x2>(wheel, sinkage, slip, None)
+        self.integrate::<f64x2>(wheel, sinkage, slip, None, Rule::FULL)
     }
 
     /// The resultants of a wheel that also slips sideways, with the lateral
@@ -302,7 +302,7 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side))
+        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side), Rule::FULL)
     }
 
     /// [`Self::resultants_with_side_slip`] in single precision, four nodes
@@ -320,7 +320,19 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side))
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), Rule::FULL)
+    }
+
+    /// [`Self::resultants_with_side_slip_f32`] by [`Rule::TABLE`], for a
+    /// [`crate::ContactTable`]'s nodes.
+    pub(crate) fn resultants_for_table(
+        &self,
+        wheel: &Wheel,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+    ) -> WongReeceResultants {
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), Rule::TABLE)
     }
 
     fn integrate<L: Lanes>(
@@ -329,6 +341,7 @@ impl WongReeceSoil {
         sinkage: f64,
         slip: f64,
         side: Option<SideSlip>,
+        rule: Rule,
     ) -> WongReeceResultants {
         let angles = self.contact_angles(wheel, sinkage, slip);
         if angles.theta_f <= 0.0 {
@@ -347,13 +360,13 @@ impl WongReeceSoil {
             count += 1;
         }
         if count == 1 && slip >= 0.0 {
-            integrand.add_mirrored_pieces(&mut acc);
+            integrand.add_mirrored_pieces(&mut acc, rule.mirrored);
         } else {
             let cuts = &mut cuts[..count];
             cuts.sort_unstable_by(f64::total_cmp);
             let mut lo = angles.theta_r;
             for hi in cuts.iter().copied().chain([angles.theta_f]) {
-                integrand.add_piece(&mut acc, lo, hi);
+                integrand.add_piece(&mut acc, lo, hi, rule.piece);
                 lo = hi;
             }
         }
@@ -598,14 +611,15 @@ impl<'a, L: Lanes> Integrand<'a, L> {
     }
 
     /// Adds the integral over [lo, hi], on which the integrands are smooth,
-    /// by the 16-point rule after theta = lo + (hi - lo)(3 t^2 - 2 t^3).
-    fn add_piece(&self, acc: &mut Sums<L>, lo: f64, hi: f64) {
+    /// by `rule` (nodes and weights on [0, 1]) after
+    /// theta = lo + (hi - lo)(3 t^2 - 2 t^3).
+    fn add_piece(&self, acc: &mut Sums<L>, lo: f64, hi: f64, rule: (&[f64], &[f64])) {
         let ContactAngles {
             theta_f, theta_r, ..
         } = self.angles;
         let len = L::splat(hi - lo);
         let (past_hi, past_lo) = (L::splat(theta_f - hi), L::splat(lo - theta_r));
-        for (t, w) in nodes::<L>(&NODES, &WEIGHTS) {
+        for (t, w) in nodes::<L>(rule.0, rule.1) {
             let u = L::ONE - t;
             // s = 3 t^2 - 2 t^3 and 1 - s = (1 - t)^2 (1 + 2 t).
             let s = t * t * (L::splat(3.0) - L::splat(2.0) * t);
@@ -624,15 +638,15 @@ impl<'a, L: Lanes> Integrand<'a, L> {
     /// the rear point theta_m - (theta_m - theta_r) s(t) maps onto the front
     /// point theta_m + (theta_f - theta_m) s(t) and the two share sigma.
     /// Behind the entry they are (theta_f - theta_m)(1 - s) and
-    /// (theta_f - theta_m) + (theta_m - theta_r) s.
-    fn add_mirrored_pieces(&self, acc: &mut Sums<L>) {
+    /// (theta_f - theta_m) + (theta_m - theta_r) s. `rule` is on [0, 1].
+    fn add_mirrored_pieces(&self, acc: &mut Sums<L>, rule: (&[f64], &[f64])) {
         let ContactAngles {
             theta_f,
             theta_m,
             theta_r,
         } = self.angles;
         let (front, rear) = (L::splat(theta_f - theta_m), L::splat(theta_m - theta_r));
-        for (t, w) in nodes::<L>(&NODES_14, &WEIGHTS_14) {
+        for (t, w) in nodes::<L>(rule.0, rule.1) {
             let u = L::ONE - t;
             // s = t^2 (6 - 8 t + 3 t^2) and 1 - s = (1 - t)^3 (1 + 3 t).
             let s = t * t * (L::splat(6.0) - L::splat(8.0) * t + L::splat(3.0) * t * t);
