@@ -31,9 +31,11 @@ const MAX_ROW_PASSES: usize = 32;
 
 /// The passes stop once no row's force changes by more than this fraction
 /// of the vehicle's normal force in one: the test car parked across a 15
-/// degree slope crept 0.08 mm in 5 s at 1e-4 and 1.8 mm at 1e-3, which
-/// cost 12% less in `rover_bench`.
-const ROW_TOLERANCE: f32 = 1e-4;
+/// degree slope creeps 0.11 mm in 5 s at 2e-4, 0.08 mm at 1e-4 and
+/// 0.17 mm at 1e-3 (where an earlier version of the rows crept 1.8 mm);
+/// from 1e-4 to 2e-4, `rover_bench` at 10 rovers went from 1.95 to 1.89
+/// times Rapier's controller.
+const ROW_TOLERANCE: f32 = 2e-4;
 
 /// Projected Gauss-Seidel iterations over a wheel's rows on its spin
 /// (traction, brake, residual torque) in each pass: they settle to 1e-3 of
