@@ -159,6 +159,12 @@ impl ArcSines {
             sin_r: angles.theta_r.sin(),
         }
     }
+
+    /// The patch's length along the heading, r (sin theta_f - sin
+    /// theta_r) \[m\], for a wheel of `radius` \[m\].
+    pub(crate) fn patch_length(&self, radius: f64) -> f64 {
+        radius * (self.sin_f - self.sin_r)
+    }
 }
 
 /// The Wong-Reece law in `state` from `resultants_at` a a sinkage \[m\],
@@ -208,8 +214,7 @@ pub(crate) fn wong_reece_answer(
             force: normal,
             stiffness,
             exponent,
-            // The patch's length, r (sin theta_f - sin theta_r).
-            rate_damping: soil.damping_r() * wheel.width() * r * (sines.sin_f - sines.sin_r),
+            rate_damping: soil.damping_r() * wheel.width() * sines.patch_length(r),
             relaxation_length: r * sines.sin_f,
         }),
         lateral: resultants.fy(),

@@ -41,7 +41,7 @@ impl ContactAngles {
     /// The patch's length along the heading, r (sin theta_f - sin theta_r)
     /// \[m\], for a wheel of `radius` \[m\].
     pub fn patch_length(&self, radius: f64) -> f64 {
-        radius * (self.theta_f.sin() - self.theta_r.sin())
+        crate::contact::ArcSines::of(self).patch_length(radius)
     }
 }
 

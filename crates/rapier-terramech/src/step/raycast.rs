@@ -217,7 +217,7 @@ pub(crate) struct TractionSlope {
 /// What a wheel's rows along the ground held when a step's passes ended:
 /// the next step starts its passes from them, clamped to its bounds (in
 /// `rover_bench`'s fleet the passes fell from 5.5 to 4.9 a step on
-/// average, and the cost by 3-5% at 100 and 1000 rovers).
+/// average, and the cost by 1-2% at 100 rovers and about 8% at 1000).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct HeldRows {
     /// Traction, compaction and lateral force \[N\].
