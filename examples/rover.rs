@@ -22,7 +22,7 @@ use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::Velocity;
 use bevy_terramech::{
     ModelKind, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
-    TerramechDebugPlugin,
+    TerramechDebugPlugin, TerramechState,
 };
 use clap::Parser;
 use rapier_terramech::ApplicationMode;
@@ -38,7 +38,8 @@ const DT: f32 = 1.0 / 60.0;
 /// Headless, it drives a scripted course (accelerate on firm ground, cross
 /// onto loose sand, climb the ramp, turn) at a fixed 60 Hz step without a
 /// window and prints one JSON line: distance_m, max_sinkage_m, mean_slip,
-/// finite, upright, steps. It exits 1 when the run went non-finite or the
+/// max_rut_depth_m and rut_area_m2 (the soils' records), finite, upright,
+/// steps. It exits 1 when the run went non-finite or the
 /// rover rolled over, 2 on bad flags or, for the window, without a display.
 #[derive(Debug, Parser)]
 #[command(name = PROGRAM)]
@@ -49,6 +50,10 @@ struct Args {
     /// Simulated time of the headless course [s], in (0, 36000].
     #[arg(long, default_value_t = 40.0, allow_negative_numbers = true)]
     seconds: f32,
+    /// Let the soils remember the rover's ruts (their deformation
+    /// records).
+    #[arg(long)]
+    ruts: bool,
     /// Render this many frames, save a screenshot to FILE.png and exit.
     #[arg(long, value_name = "FILE.png")]
     screenshot: Option<PathBuf>,
@@ -87,6 +92,7 @@ fn main() -> ExitCode {
     };
     let setup = RoverSetup {
         vehicle: args.vehicle,
+        ruts: args.ruts,
         ..RoverSetup::default()
     };
     if args.headless {
@@ -134,11 +140,14 @@ fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
         app.update();
     }
     let m = *app.world().resource::<Metrics>();
+    let (rut_depth, rut_area, _) = ruts(app.world().resource::<TerramechState>());
     println!(
-        "{{\"distance_m\":{},\"max_sinkage_m\":{},\"mean_slip\":{},\"finite\":{},\"upright\":{},\"steps\":{}}}",
+        "{{\"distance_m\":{},\"max_sinkage_m\":{},\"mean_slip\":{},\"max_rut_depth_m\":{},\"rut_area_m2\":{},\"finite\":{},\"upright\":{},\"steps\":{}}}",
         json(m.distance),
         json(m.max_sinkage),
         json(m.mean_slip() as f32),
+        json(rut_depth),
+        json(rut_area),
         m.finite,
         m.upright,
         m.steps
@@ -264,9 +273,7 @@ fn spawn_scene(
         },
         Hud,
     ));
-    for (entity, region, mesh) in
-        spawn_terrain(&mut commands, &heightmap, &asset_server, setup.model)
-    {
+    for (entity, region, mesh) in spawn_terrain(&mut commands, &heightmap, &asset_server, &setup) {
         let color = match region {
             SoilRegion::Firm => Color::srgb(0.45, 0.42, 0.38),
             SoilRegion::Loose => Color::srgb(0.86, 0.74, 0.47),

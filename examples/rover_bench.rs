@@ -9,7 +9,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
-use rapier_terramech::{ApplicationMode, Regularization, SteppingStrategy, TerramechSettings};
+use rapier_terramech::{
+    ApplicationMode, RecordSettings, Regularization, SteppingStrategy, TerramechSettings,
+};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
 use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec, Vehicle};
@@ -83,6 +85,10 @@ struct Args {
     /// `DynamicRayCastVehicleController` twin on the rigid terrain).
     #[arg(long, value_enum, default_value_t)]
     vehicle: Vehicle,
+    /// Let the soils remember the rovers' ruts (deformation records of
+    /// 5 cm cells): compare the soil figures with a run without.
+    #[arg(long)]
+    ruts: bool,
 }
 
 fn main() -> ExitCode {
@@ -121,11 +127,15 @@ fn main() -> ExitCode {
     } else {
         Regularization::default()
     };
-    eprintln!("{PROGRAM}: soil stepping {stepping:?}, {regularization:?}; one thread");
+    eprintln!(
+        "{PROGRAM}: soil stepping {stepping:?}, {regularization:?}, ruts {}; one thread",
+        args.ruts
+    );
     let soil = SoilSetup {
         models: &soils,
         stepping,
         regularization,
+        ruts: args.ruts,
     };
     match args.vehicle {
         Vehicle::BodyWheels => println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio"),
@@ -182,6 +192,7 @@ struct SoilSetup<'a> {
     models: &'a [Model],
     stepping: SteppingStrategy,
     regularization: Regularization,
+    ruts: bool,
 }
 
 /// `count` rovers' poses on the flat ground inside the rim, in columns of
@@ -240,6 +251,12 @@ fn terrain_world(heightmap: &Heightmap, soil: Option<&SoilSetup<'_>>) -> SoilWor
             .expect("the benchmark's strategies are valid");
         for (collider, model) in terrain.into_iter().zip(soil.models) {
             plugin.soils.insert(collider, *model);
+            if soil.ruts {
+                plugin
+                    .soils
+                    .keep_record(collider, RecordSettings::default())
+                    .expect("the default record settings are valid");
+            }
         }
     }
     world

@@ -6,8 +6,12 @@
 //! by a fixed script over the demo's heightfield with the plugin's default
 //! settings. It holds for one build on one kind of machine: Rapier and
 //! libm are deterministic there, not across instruction sets or compilers.
+//!
+//! With the soils' deformation records on, two runs give identical
+//! trajectories and records, and a run whose records are saved to bytes
+//! and restored midway continues bit-identically.
 
-use rapier_terramech::{ApplicationMode, Regularization};
+use rapier_terramech::{ApplicationMode, DeformationRecord, RecordSettings, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Soil};
 use testbed::rover::Rover;
@@ -34,7 +38,22 @@ impl Fnv {
     }
 }
 
+/// What a run records.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Ruts {
+    /// No records.
+    Off,
+    /// Records on a budget of 24 tiles, so that the rovers' tracks make
+    /// it forget; restored from their bytes at step `reload` if given.
+    On { reload: Option<usize> },
+}
+
 fn trajectory_hash() -> u64 {
+    trajectory(Ruts::Off).0
+}
+
+/// The run's hash and its records' bytes, soil by soil.
+fn trajectory(ruts: Ruts) -> (u64, Vec<Vec<u8>>) {
     let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
     let mut world = SoilWorld::new(1.0 / 60.0, true);
     let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
@@ -47,6 +66,13 @@ fn trajectory_hash() -> u64 {
         plugin
             .soils
             .insert(collider, Model::WongReece(soil.wong_reece.unwrap()));
+        if ruts != Ruts::Off {
+            let settings = RecordSettings {
+                budget_bytes: Some(24 * rapier_terramech::record::TILE_BYTES),
+                ..RecordSettings::default()
+            };
+            plugin.soils.keep_record(collider, settings).unwrap();
+        }
     }
     // One rover on firm ground, one on the sand, one across the border.
     let rovers: Vec<Rover> = [(-60.0, 15.0), (-60.0, -15.0), (-40.0, 0.0)]
@@ -68,6 +94,14 @@ fn trajectory_hash() -> u64 {
         .collect();
     let mut hash = Fnv(0xcbf2_9ce4_8422_2325);
     for step in 0..300 {
+        if ruts == (Ruts::On { reload: Some(step) }) {
+            let soils = &mut world.plugin.as_mut().unwrap().soils;
+            for collider in terrain {
+                let bytes = soils.record(collider).unwrap().to_bytes();
+                let restored = DeformationRecord::from_bytes(&bytes).unwrap();
+                soils.set_record(collider, restored).unwrap();
+            }
+        }
         // Drive, skid-steer, then brake.
         let torques = match step {
             0..=119 => [80.0; 4],
@@ -95,7 +129,27 @@ fn trajectory_hash() -> u64 {
             hash.add(&t.components.map(|c| c.applied));
         }
     }
-    hash.0
+    let soils = &world.plugin.as_ref().unwrap().soils;
+    let records = terrain
+        .iter()
+        .filter_map(|c| soils.record(*c).map(DeformationRecord::to_bytes))
+        .collect();
+    (hash.0, records)
+}
+
+#[test]
+fn records_are_deterministic_and_continue_bit_identically_after_a_reload() {
+    let first = trajectory(Ruts::On { reload: None });
+    let second = trajectory(Ruts::On { reload: None });
+    assert_eq!(first, second, "two runs with records differ");
+    let reloaded = trajectory(Ruts::On { reload: Some(150) });
+    assert_eq!(first, reloaded, "the reloaded run differs");
+    let off = trajectory(Ruts::Off).0;
+    assert_ne!(first.0, off, "the records changed nothing");
+    assert!(
+        first.1.iter().all(|bytes| bytes.len() > 100),
+        "the rovers left tracks"
+    );
 }
 
 #[test]

@@ -3,8 +3,8 @@
 use bevy::prelude::*;
 use bevy_rapier3d::rapier::prelude::{ColliderHandle, ColliderSet};
 use rapier_terramech::{
-    ApplicationMode, RaycastWheelBuilder, RaycastWheelTelemetry, Regularization, TerramechError,
-    WheelBuilder, WheelTelemetry,
+    ApplicationMode, RaycastWheelBuilder, RaycastWheelTelemetry, RecordSettings, Regularization,
+    TerramechError, WheelBuilder, WheelTelemetry,
 };
 use terramech::{Decomposition, Grousers, Model, Preset};
 
@@ -35,6 +35,11 @@ pub struct SoilCollider {
     pub source: SoilSource,
     /// The model used.
     pub model: ModelKind,
+    /// Whether and how the soil remembers the ruts wheels leave
+    /// (`rapier_terramech::DeformationRecord`); `None` (the default) for
+    /// soil that is virgin everywhere, always. The record is read through
+    /// `TerramechState::plugin.soils.record`.
+    pub record: Option<RecordSettings>,
 }
 
 impl SoilCollider {
@@ -43,6 +48,7 @@ impl SoilCollider {
         Self {
             source: SoilSource::Value(Box::new(soil)),
             model,
+            record: None,
         }
     }
 
@@ -51,7 +57,14 @@ impl SoilCollider {
         Self {
             source: SoilSource::Asset(handle),
             model,
+            record: None,
         }
+    }
+
+    /// The soil, remembering its ruts as `settings` say.
+    pub fn with_record(mut self, settings: RecordSettings) -> Self {
+        self.record = Some(settings);
+        self
     }
 }
 

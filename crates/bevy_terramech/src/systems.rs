@@ -55,6 +55,18 @@ pub(crate) fn register_soils(
             Some(Ok(model)) => {
                 state.plugin.soils.insert(handle.0, model);
                 state.soils.insert(entity, handle.0);
+                // A soil edited in play keeps the ruts it has.
+                match soil.record {
+                    Some(settings) if state.plugin.soils.record(handle.0).is_none() => {
+                        if let Err(e) = state.plugin.soils.keep_record(handle.0, settings) {
+                            error!("{entity}: {e}; the soil keeps no record");
+                        }
+                    }
+                    None => {
+                        state.plugin.soils.remove_record(handle.0);
+                    }
+                    Some(_) => {}
+                }
             }
             Some(Err(message)) if !registered => {
                 error!("{entity}: {message}; the collider stays rigid");

@@ -63,6 +63,7 @@
 //! Units are SI (m, N, N m, s, rad); `_ws` marks world-space values.
 
 mod hooks;
+pub mod record;
 mod settings;
 mod soil;
 mod step;
@@ -71,6 +72,7 @@ pub mod vehicle;
 mod wheel;
 
 pub use hooks::TerramechHooks;
+pub use record::{DeformationRecord, RecordAxis, RecordSettings};
 pub use settings::{
     MAX_SPLIT_STEPS, SINGLE_SUBSTEP_MIN_PGS_ITERATIONS, StepTimings, SteppingStrategy,
     TerramechSettings,
@@ -109,6 +111,12 @@ pub enum TerramechError {
         "collider {0:?} is a {1}, not a cylinder, a rounded cylinder or a ball: use WheelBuilder::new with the wheel's radius and width"
     )]
     WheelShape(ColliderHandle, String),
+    /// A record was asked of a collider that is not soil.
+    #[error("collider {0:?} is not soil: insert it into the SoilSet first")]
+    NotSoil(ColliderHandle),
+    /// [`DeformationRecord::from_bytes`] was given bytes that are no record.
+    #[error("invalid deformation record bytes: {0}")]
+    RecordBytes(&'static str),
     /// A ball collider gives the radius but no width.
     #[error("a wheel built from a ball needs its width: WheelBuilder::width (m, in (0, 100])")]
     MissingWidth,

@@ -54,8 +54,13 @@ pub struct WheelTelemetry {
     pub in_contact: bool,
     /// The soil collider it touched.
     pub soil: Option<ColliderHandle>,
-    /// Sinkage \[m\] of the lowest rim point below the soil surface.
+    /// Sinkage \[m\] of the lowest rim point below the soil collider's own
+    /// surface.
     pub sinkage: f32,
+    /// The rut depth its front arc met \[m\], 0 on virgin soil or a soil
+    /// without a record: the soil model saw `sinkage - rut_depth`, the
+    /// sinkage below the rut's floor.
+    pub rut_depth: f32,
     /// Longitudinal slip ratio \[-\] in [-1, 1].
     pub slip: f32,
     /// Slip angle \[rad\]: atan of lateral over longitudinal centre speed.

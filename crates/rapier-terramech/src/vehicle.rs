@@ -257,6 +257,7 @@ impl RaycastWheelBuilder {
             spin: 0.0,
             suspension_length: self.suspension.rest_length,
             sinkage: None,
+            travel: 1.0,
             traction_slope: None,
             held: None,
             tabulated: self.tabulated,
@@ -304,9 +305,12 @@ pub struct RaycastWheel {
     pub steering: f32,
     pub(crate) spin: f32,
     pub(crate) suspension_length: f32,
-    /// The sinkage the soil under it has yielded to \[m\], None off the
-    /// soil: a plastic soil's memory, never read back from the telemetry.
+    /// The sinkage the soil under it has yielded to \[m\], below the
+    /// collider's own surface, None off the soil: a plastic soil's memory,
+    /// never read back from the telemetry.
     pub(crate) sinkage: Option<f32>,
+    /// The direction it last travelled along its heading, +-1.
+    pub(crate) travel: f32,
     /// The traction's slope the step last evaluated, reused while the
     /// wheel stays near where it was taken.
     pub(crate) traction_slope: Option<crate::step::TractionSlope>,

@@ -11,7 +11,7 @@ use bevy_terramech::{
     ModelKind, SoilCollider, SoilVehicle, SoilVehicleControls, SoilVehicleTelemetry, SoilWheel,
     SoilWheelTelemetry, TerramechState, WheelControls,
 };
-use rapier_terramech::{ApplicationMode, Regularization, WheelTelemetry};
+use rapier_terramech::{ApplicationMode, RecordSettings, Regularization, WheelTelemetry};
 use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
 
 pub use testbed::rover::{RoverSpec, Vehicle, motor, motor_torque};
@@ -125,6 +125,22 @@ impl Default for Metrics {
     }
 }
 
+/// The deepest rut \[m\] and the rutted area \[m^2\] over the soils'
+/// records, and the memory they take \[bytes\].
+pub fn ruts(state: &TerramechState) -> (f32, f32, usize) {
+    state
+        .plugin
+        .soils
+        .records()
+        .fold((0.0, 0.0, 0), |(depth, area, bytes), (_, r)| {
+            (
+                depth.max(r.max_depth()),
+                area + r.rut_area(),
+                bytes + r.memory_bytes(),
+            )
+        })
+}
+
 impl Metrics {
     /// Mean |slip| over wheels in contact.
     pub fn mean_slip(&self) -> f64 {
@@ -150,7 +166,19 @@ pub struct RoverSetup {
     pub mode: ApplicationMode,
     /// The wheels.
     pub vehicle: Vehicle,
+    /// Whether the soils remember the ruts the rover leaves
+    /// ([`RUT_RECORD`]); off by default while the four-wheel rover gets
+    /// stuck on the sand with them (issue 26).
+    pub ruts: bool,
 }
+
+/// The demo's deformation records: 5 cm cells, within 64 MB, about
+/// 37,000 m^2 of track.
+pub const RUT_RECORD: RecordSettings = RecordSettings {
+    cell_size: 0.05,
+    budget_bytes: Some(64 << 20),
+    up: rapier_terramech::RecordAxis::Y,
+};
 
 impl Default for RoverSetup {
     fn default() -> Self {
@@ -160,17 +188,19 @@ impl Default for RoverSetup {
             model: ModelKind::WongReece,
             mode: ApplicationMode::Implicit,
             vehicle: Vehicle::BodyWheels,
+            ruts: false,
         }
     }
 }
 
 /// Spawns the terrain: one heightfield collider per soil region (rows of
-/// z < 0 firm, z >= 0 loose). Returns the entities and their render meshes.
+/// z < 0 firm, z >= 0 loose), keeping [`RUT_RECORD`]s when `setup` asks
+/// for ruts. Returns the entities and their render meshes.
 pub fn spawn_terrain(
     commands: &mut Commands,
     heightmap: &Heightmap,
     asset_server: &AssetServer,
-    model: ModelKind,
+    setup: &RoverSetup,
 ) -> Vec<(Entity, SoilRegion, Mesh)> {
     let regions = [SoilRegion::Firm, SoilRegion::Loose]
         .into_iter()
@@ -179,12 +209,19 @@ pub fn spawn_terrain(
         .into_iter()
         .map(|(region, rows)| {
             let (collider, mesh, centre) = region_collider_and_mesh(heightmap, rows);
+            let soil =
+                SoilCollider::from_asset(asset_server.load(region.asset_path()), setup.model);
+            let soil = if setup.ruts {
+                soil.with_record(RUT_RECORD)
+            } else {
+                soil
+            };
             let entity = commands
                 .spawn((
                     collider,
                     Friction::coefficient(0.8),
                     Transform::from_translation(centre),
-                    SoilCollider::from_asset(asset_server.load(region.asset_path()), model),
+                    soil,
                 ))
                 .id();
             (entity, region, mesh)
@@ -534,7 +571,7 @@ fn spawn_headless_world(
     asset_server: Res<AssetServer>,
     setup: Res<RoverSetup>,
 ) {
-    spawn_terrain(&mut commands, &heightmap, &asset_server, setup.model);
+    spawn_terrain(&mut commands, &heightmap, &asset_server, &setup);
 }
 
 /// A windowless app (MinimalPlugins, a manual `dt` time step) with the

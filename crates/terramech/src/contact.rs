@@ -19,6 +19,11 @@ pub struct ContactState {
     /// Sinkage of the lowest rim point \[m\], in [0, r] (deeper is held
     /// at r).
     pub sinkage: f64,
+    /// The plastic sinkage the soil under the front arc kept from wheels
+    /// before \[m\], >= 0 (0 on virgin soil): `sinkage` is measured from
+    /// the surface it left ([`WongReeceSoil::resultants_in_rut`]). An
+    /// elastic soil (cone index) keeps none and ignores it.
+    pub rut_depth: f64,
     /// The slip, its speeds referred to the wheel's shearing radius.
     pub slip: Slip,
     /// The side slip, and the gravity the sidewall's soil weighs under.
@@ -129,7 +134,8 @@ impl Model {
                 wong_reece_answer(soil, wheel, state, |sinkage, slip, side| {
                     // f32 lanes: an engine's constraints are f32 at best,
                     // and the integrals then cost about half.
-                    let resultants = soil.resultants_with_side_slip_f32(wheel, sinkage, slip, side);
+                    let resultants =
+                        soil.resultants_in_rut_f32(wheel, sinkage, slip, side, state.rut_depth);
                     (resultants, ArcSines::of(&resultants.angles))
                 })
             }
@@ -200,8 +206,10 @@ pub(crate) fn wong_reece_answer(
         0.0
     };
     // F_n grows as z^(n + 1/2) at shallow sinkage and more slowly deeper
-    // down.
-    let exponent = soil.params().n + 0.5;
+    // down; in a rut the reloading line is linear (n = 1) where it is
+    // stiffer than the virgin curve.
+    let n = soil.params().n;
+    let exponent = if state.rut_depth > 0.0 { n.max(1.0) } else { n } + 0.5;
     let stiffness = if sinkage > 0.0 {
         (exponent + 0.5) * normal / sinkage
     } else {
@@ -276,6 +284,7 @@ mod tests {
     fn rolling(rim: f64) -> ContactState {
         ContactState {
             sinkage: 0.02,
+            rut_depth: 0.0,
             slip: Slip::new(1.0, rim, 0.01),
             side: SideSlip {
                 tan_angle: 0.1,

@@ -40,6 +40,7 @@ pub(crate) trait Lanes:
     fn ln(self) -> Self;
     fn abs(self) -> Self;
     fn max(self, other: Self) -> Self;
+    fn min(self, other: Self) -> Self;
     fn copysign(self, sign: Self) -> Self;
     /// `then` in the lanes where `self > other`, `otherwise` in the rest.
     fn where_gt(self, other: Self, then: Self, otherwise: Self) -> Self;
@@ -99,6 +100,10 @@ macro_rules! lanes {
             #[inline(always)]
             fn max(self, other: Self) -> Self {
                 <$vector>::max(self, other)
+            }
+            #[inline(always)]
+            fn min(self, other: Self) -> Self {
+                <$vector>::min(self, other)
             }
             #[inline(always)]
             fn copysign(self, sign: Self) -> Self {

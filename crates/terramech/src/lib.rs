@@ -51,9 +51,12 @@ pub use reaction::GroundReaction;
 pub use slip::Slip;
 pub use soil::{
     ABSOLUTE_THETA_M_MAX_RATIO, ConeIndexParams, ConeIndexSoil, Preset, PressureSinkage,
-    REFERENCE_WHEEL, ReferenceWheel, SlipSinkage, Soil, ThetaMLaw, WongReeceParams, WongReeceSoil,
+    REFERENCE_REBOUND, REFERENCE_WHEEL, ReferenceWheel, SlipSinkage, Soil, ThetaMLaw,
+    WongReeceParams, WongReeceSoil,
 };
 pub use steady::{Model, SteadyError, SteadyPoint, Support};
 pub use table::ContactTable;
 pub use wheel::{Grousers, Wheel};
-pub use wong_reece::{ContactAngles, MAX_TRAVEL_RATIO, SideSlip, Stress, WongReeceResultants};
+pub use wong_reece::{
+    ContactAngles, MAX_TRAVEL_RATIO, SideSlip, Stress, UnloadingLaw, WongReeceResultants,
+};

@@ -130,6 +130,28 @@ pub enum SteadyError {
 const SLIP_SAMPLES: usize = 40;
 
 impl Model {
+    /// The plastic sinkage \[m\] the soil keeps after `wheel` at `slip`
+    /// pressed it to `sinkage` \[m\] below its original surface, where it
+    /// had kept `rut_depth` \[m\]: [`WongReeceSoil::plastic_sinkage`]; a
+    /// cone-index soil is elastic (its k_z spring) and keeps none.
+    ///
+    /// [`WongReeceSoil::plastic_sinkage`]: crate::WongReeceSoil::plastic_sinkage
+    pub fn plastic_sinkage(&self, wheel: &Wheel, sinkage: f64, slip: f64, rut_depth: f64) -> f64 {
+        self.unloading_law(wheel, slip)
+            .map_or(0.0, |law| law.plastic_sinkage(sinkage, rut_depth))
+    }
+
+    /// [`WongReeceSoil::unloading_law`]; None for a cone-index soil, which
+    /// keeps no plastic sinkage.
+    ///
+    /// [`WongReeceSoil::unloading_law`]: crate::WongReeceSoil::unloading_law
+    pub fn unloading_law(&self, wheel: &Wheel, slip: f64) -> Option<crate::UnloadingLaw> {
+        match self {
+            Model::WongReece(soil) => Some(soil.unloading_law(wheel, slip)),
+            Model::ConeIndex(..) => None,
+        }
+    }
+
     /// The sinkage \[m\] at which the wheel carries `load` \[N\] at `slip`.
     /// Wong-Reece: the root of F_z(z, i) = W on [0, r] by Brent's method;
     /// cone index: W / k_z. Errors when the load is not finite and > 0, or

@@ -222,9 +222,14 @@ impl ContactTable {
     }
 
     /// The contact law in `state`, as [`crate::Model::contact`] gives it
-    /// for this soil, from the table.
+    /// for this soil, from the table on virgin soil; in a rut
+    /// (`state.rut_depth` > 0), whose history the table has no axis for,
+    /// from the model's quadrature.
     pub fn contact(&mut self, state: &ContactState) -> ContactAnswer {
         let (soil, wheel) = (self.soil, self.wheel);
+        if state.rut_depth > 0.0 {
+            return crate::Model::WongReece(soil).contact(&wheel, state);
+        }
         wong_reece_answer(&soil, &wheel, state, |sinkage, slip, side| {
             self.resultants_and_sines(sinkage, slip, side)
         })

@@ -355,6 +355,7 @@ pub fn parse_soils(file: &str, text: &str) -> Result<BTreeMap<String, WongReeceS
             theta_m: TEXTBOOK_THETA_M,
             rebound_ratio: 0.0,
             damping_r: None,
+            unloading_modulus: None,
             shear_modulus_ky: None,
             bulk_density: match density {
                 Some(column) => table.number(row, column, unbounded)?,

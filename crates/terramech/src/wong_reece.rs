@@ -136,6 +136,33 @@ impl SideSlip {
     }
 }
 
+/// A soil's virgin pressure-sinkage curve sigma = k(b) z^n for one wheel
+/// and slip, and its unloading-reloading modulus K_u.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnloadingLaw {
+    /// k(b) \[N/m^(n+2)\].
+    pub modulus: f64,
+    /// n \[-\].
+    pub exponent: f64,
+    /// K_u \[Pa/m\].
+    pub unloading_modulus: f64,
+}
+
+impl UnloadingLaw {
+    /// The plastic sinkage \[m\] the soil keeps after a wheel pressed it to
+    /// `sinkage` below its original surface, where it had kept `rut_depth`
+    /// before; see [`WongReeceSoil::plastic_sinkage`].
+    pub fn plastic_sinkage(&self, sinkage: f64, rut_depth: f64) -> f64 {
+        let rut_depth = rut_depth.max(0.0);
+        // A NaN sinkage leaves the rut as it was.
+        if sinkage.is_nan() || sinkage <= rut_depth {
+            return rut_depth;
+        }
+        let sigma = self.modulus * sinkage.powf(self.exponent);
+        (sinkage - sigma / self.unloading_modulus).clamp(rut_depth, sinkage)
+    }
+}
+
 /// Normal and shear stress at one point of the rim \[Pa\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stress {
@@ -183,7 +210,7 @@ impl WongReeceSoil {
             f64x2::splat(theta - angles.theta_r),
         );
         let equivalent = equivalent_behind_entry(angles, behind_entry, behind_exit);
-        Integrand::<f64x2>::new(self, wheel, angles, slip, None)
+        Integrand::<f64x2>::new(self, wheel, angles, slip, None, 0.0)
             .sigma(arc_trig(equivalent))
             .first()
     }
@@ -263,7 +290,7 @@ impl WongReeceSoil {
     /// assert!(r.fz() > 0.0 && r.fx() > 0.0 && r.t_tau > 0.0);
     /// ```
     pub fn resultants(&self, wheel: &Wheel, sinkage: f64, slip: f64) -> WongReeceResultants {
-        self.integrate::<f64x2>(wheel, sinkage, slip, None, Rule::FULL)
+        self.integrate::<f64x2>(wheel, sinkage, slip, None, 0.0, Rule::FULL)
     }
 
     /// The resultants of a wheel that also slips sideways, with the lateral
@@ -302,7 +329,74 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side), Rule::FULL)
+        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side), 0.0, Rule::FULL)
+    }
+
+    /// [`Self::resultants_with_side_slip`] for a wheel in a rut: the soil
+    /// under it has taken `rut_depth` \[m\] (>= 0) of plastic sinkage
+    /// before, and `sinkage` is measured from the rut's floor. A point of
+    /// the rim `zeta` below the floor meets the normal stress
+    /// min(K_u zeta, k(b) (zeta + z_p)^n): the soil reloads along its
+    /// unloading line ([`WongReeceSoil::unloading_modulus`]) until it meets
+    /// the virgin pressure-sinkage curve at the sinkage it was loaded to
+    /// before, and follows that curve deeper down. The shear strength
+    /// follows the normal stress, as on virgin soil. At `rut_depth` = 0
+    /// this is [`Self::resultants_with_side_slip`].
+    ///
+    /// The history is one value for the whole arc, the rut's depth where
+    /// the front arc meets it; a rut that starts or ends under the wheel
+    /// is met at the front.
+    ///
+    /// ```
+    /// use terramech::{Preset, SideSlip, Wheel};
+    /// let soil = Preset::LeteSand.soil().wong_reece.unwrap();
+    /// let (wheel, side) = (Wheel::paper(), SideSlip::default());
+    /// let virgin = soil.resultants_with_side_slip(&wheel, 0.03, 0.2, side);
+    /// // The same wheel 3 cm below the original surface, 2 cm of it in a rut:
+    /// let in_rut = soil.resultants_in_rut(&wheel, 0.01, 0.2, side, 0.02);
+    /// assert!(in_rut.fz() < virgin.fz() && in_rut.f_sigma_x < virgin.f_sigma_x);
+    /// ```
+    pub fn resultants_in_rut(
+        &self,
+        wheel: &Wheel,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+        rut_depth: f64,
+    ) -> WongReeceResultants {
+        self.integrate::<f64x2>(wheel, sinkage, slip, Some(side), rut_depth, Rule::FULL)
+    }
+
+    /// The plastic sinkage \[m\] the soil keeps after `wheel` at slip `slip`
+    /// pressed it to `sinkage` below its original surface, where it had
+    /// kept `rut_depth` \[m\] before: z - sigma(z) / K_u when the wheel
+    /// loaded it beyond its previous maximum (sigma(z) = k(b) z^n, the
+    /// virgin curve), else what it had. Within [rut_depth, max(sinkage,
+    /// rut_depth)].
+    ///
+    /// ```
+    /// use terramech::{Preset, Wheel};
+    /// let soil = Preset::LeteSand.soil().wong_reece.unwrap();
+    /// let wheel = Wheel::paper();
+    /// let rut = soil.plastic_sinkage(&wheel, 0.03, 0.2, 0.0);
+    /// assert!(rut < 0.03 && rut > 0.029);
+    /// // Pressed again no deeper, it keeps its rut.
+    /// assert_eq!(soil.plastic_sinkage(&wheel, 0.025, 0.2, rut), rut);
+    /// ```
+    pub fn plastic_sinkage(&self, wheel: &Wheel, sinkage: f64, slip: f64, rut_depth: f64) -> f64 {
+        self.unloading_law(wheel, slip)
+            .plastic_sinkage(sinkage, rut_depth)
+    }
+
+    /// The virgin curve and the unloading modulus for `wheel` at `slip`,
+    /// from which [`UnloadingLaw::plastic_sinkage`] follows.
+    pub fn unloading_law(&self, wheel: &Wheel, slip: f64) -> UnloadingLaw {
+        let exponent = self.sinkage_exponent(slip);
+        UnloadingLaw {
+            modulus: self.params().pressure.modulus(wheel.width(), exponent),
+            exponent,
+            unloading_modulus: self.unloading_modulus(),
+        }
     }
 
     /// [`Self::resultants_with_side_slip`] in single precision, four nodes
@@ -320,7 +414,20 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), Rule::FULL)
+        self.resultants_in_rut_f32(wheel, sinkage, slip, side, 0.0)
+    }
+
+    /// [`Self::resultants_in_rut`] in single precision, as
+    /// [`Self::resultants_with_side_slip_f32`].
+    pub fn resultants_in_rut_f32(
+        &self,
+        wheel: &Wheel,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+        rut_depth: f64,
+    ) -> WongReeceResultants {
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), rut_depth, Rule::FULL)
     }
 
     /// [`Self::resultants_with_side_slip_f32`] by [`Rule::TABLE`], for a
@@ -332,7 +439,7 @@ impl WongReeceSoil {
         slip: f64,
         side: SideSlip,
     ) -> WongReeceResultants {
-        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), Rule::TABLE)
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), 0.0, Rule::TABLE)
     }
 
     fn integrate<L: Lanes>(
@@ -341,6 +448,7 @@ impl WongReeceSoil {
         sinkage: f64,
         slip: f64,
         side: Option<SideSlip>,
+        rut_depth: f64,
         rule: Rule,
     ) -> WongReeceResultants {
         let angles = self.contact_angles(wheel, sinkage, slip);
@@ -351,12 +459,17 @@ impl WongReeceSoil {
             };
         }
         let slip = slip.clamp(-1.0, 1.0);
-        let integrand = Integrand::<L>::new(self, wheel, &angles, slip, side);
+        let integrand = Integrand::<L>::new(self, wheel, &angles, slip, side, rut_depth);
         let mut acc = Sums([L::ZERO; 8]);
-        let mut cuts = [angles.theta_m; 5];
+        let mut cuts = [angles.theta_m; 7];
         let mut count = 1;
         for root in shear_reversals(&angles, slip).into_iter().flatten() {
             cuts[count] = root;
+            count += 1;
+        }
+        let kinks = integrand.reloading_kinks();
+        for kink in kinks.into_iter().flatten() {
+            cuts[count] = kink;
             count += 1;
         }
         if count == 1 && slip >= 0.0 {
@@ -514,6 +627,9 @@ struct Integrand<'a, L> {
     unrolled_cos_f: f64,
     modulus: f64,
     n: f64,
+    /// The rut's depth z_p \[m\], > 0 in a rut (else 0), and K_u \[Pa/m\].
+    rut_depth: f64,
+    unloading_modulus: f64,
     side: Option<SideTerms>,
     lanes: std::marker::PhantomData<L>,
 }
@@ -525,6 +641,7 @@ impl<'a, L: Lanes> Integrand<'a, L> {
         angles: &ContactAngles,
         slip: f64,
         side: Option<SideSlip>,
+        rut_depth: f64,
     ) -> Self {
         let (sin_f, cos_f) = angles.theta_f.sin_cos();
         let n = soil.sinkage_exponent(slip);
@@ -543,6 +660,8 @@ impl<'a, L: Lanes> Integrand<'a, L> {
             unrolled_cos_f: (1.0 - rolling) + rolling * vers_f,
             modulus: soil.params().pressure.modulus(wheel.width(), n),
             n,
+            rut_depth: if rut_depth > 0.0 { rut_depth } else { 0.0 },
+            unloading_modulus: soil.unloading_modulus(),
             side: side.map(|side| SideTerms::new(soil, wheel.shearing_radius(), slip, side)),
             lanes: std::marker::PhantomData,
         }
@@ -556,10 +675,54 @@ impl<'a, L: Lanes> Integrand<'a, L> {
         splat(self.radius) * splat(self.sin_f).mul_add(x.sin, -(splat(self.cos_f) * x.vers))
     }
 
+    /// Where a rut's reloading line meets the virgin curve on the arc, in
+    /// front of theta_m and its image behind it: the normal stress kinks
+    /// there, so the quadrature cuts the arc at both. The line
+    /// K_u zeta meets k (zeta + z_p)^n at zeta* = z_max - z_p, the elastic
+    /// part of the sinkage z_max the soil was loaded to, found by fixed
+    /// point from k z_p^n / K_u (a contraction by k n z^(n-1) / K_u, far
+    /// below 1 for an unloading line stiffer than the curve). None off a
+    /// rut or when the arc stays on one side of the kink.
+    fn reloading_kinks(&self) -> [Option<f64>; 2] {
+        if self.rut_depth <= 0.0 {
+            return [None; 2];
+        }
+        let virgin = |zeta: f64| self.modulus * (zeta + self.rut_depth).powf(self.n);
+        let mut zeta = virgin(0.0) / self.unloading_modulus;
+        for _ in 0..4 {
+            zeta = virgin(zeta) / self.unloading_modulus;
+        }
+        let ContactAngles {
+            theta_f,
+            theta_m,
+            theta_r,
+        } = self.angles;
+        let cos = theta_f.cos() + zeta / self.radius;
+        if !(zeta > 0.0 && cos < 1.0) {
+            return [None; 2];
+        }
+        let kink = cos.acos();
+        if kink <= theta_m || kink >= theta_f {
+            return [None; 2];
+        }
+        let rear = theta_r + (theta_f - kink) * (theta_m - theta_r) / (theta_f - theta_m);
+        [
+            Some(kink),
+            (rear > theta_r && rear < theta_m).then_some(rear),
+        ]
+    }
+
     /// sigma at the angle `equivalent` behind the entry.
     #[inline(always)]
     fn sigma(&self, equivalent: ArcTrig<L>) -> L {
-        WongReeceSoil::pressure(self.modulus, self.n, self.rim_sinkage(&equivalent))
+        let zeta = self.rim_sinkage(&equivalent);
+        if self.rut_depth > 0.0 {
+            let virgin =
+                WongReeceSoil::pressure(self.modulus, self.n, zeta + L::splat(self.rut_depth));
+            virgin.min(L::splat(self.unloading_modulus) * zeta.max(L::ZERO))
+        } else {
+            WongReeceSoil::pressure(self.modulus, self.n, zeta)
+        }
     }
 
     /// Adds `weight` times the integrands at `behind_entry` = theta_f - theta

@@ -37,6 +37,7 @@ fn wong_reece_soil() -> impl Strategy<Value = WongReeceSoil> {
                     theta_m,
                     rebound_ratio,
                     damping_r: None,
+                    unloading_modulus: None,
                     shear_modulus_ky: None,
                     bulk_density: None,
                     slip_sinkage: None,

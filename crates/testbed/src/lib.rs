@@ -5,6 +5,7 @@
 //! (`publish = false`).
 
 pub mod car;
+pub mod multipass;
 pub mod plot;
 pub mod rig;
 pub mod rover;

@@ -15,8 +15,11 @@ pub(crate) struct Inputs<'a> {
     pub geometry: &'a terramech::Wheel,
     pub mode: ApplicationMode,
     pub regularization: Regularization,
-    /// Sinkage of the lowest rim point \[m\].
+    /// Sinkage of the lowest rim point below the soil's current surface
+    /// \[m\].
     pub sinkage: f32,
+    /// The rut depth under the front arc \[m\] (0 on virgin soil).
+    pub rut_depth: f32,
     pub kinematics: Kinematics,
     /// [`TerramechSettings::slip_speed_floor`](crate::TerramechSettings) \[m/s\].
     pub slip_speed_floor: f32,
@@ -67,6 +70,7 @@ pub(crate) fn evaluate(
     let regularization = inputs.regularization;
     let state = ContactState {
         sinkage: f64::from(inputs.sinkage),
+        rut_depth: f64::from(inputs.rut_depth),
         slip,
         side,
         normal_speed: f64::from(k.u_normal),
@@ -125,6 +129,7 @@ mod tests {
             mode: ApplicationMode::Implicit,
             regularization: Regularization::ALL,
             sinkage: 0.02,
+            rut_depth: 0.0,
             kinematics: k,
             slip_speed_floor: 0.01,
             substep_dt: 0.004,

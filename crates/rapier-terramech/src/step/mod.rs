@@ -24,6 +24,7 @@ mod query;
 mod raycast;
 mod report;
 mod rows;
+mod rut;
 mod state;
 
 use web_time::Instant;
@@ -61,6 +62,9 @@ pub struct Terramech {
     touches: Vec<Option<raycast::Touch>>,
     /// The ray-cast wheels' contact tables, one per soil and wheel size.
     tables: Vec<terramech::ContactTable>,
+    /// The step's presses on the soils' records, applied after every
+    /// wheel has read them.
+    presses: Vec<(ColliderHandle, crate::record::Press)>,
     timings: StepTimings,
 }
 
@@ -315,9 +319,11 @@ impl Terramech {
             pushes,
             touches,
             tables,
+            presses,
             settings,
             ..
         } = self;
+        presses.clear();
         let context = StepContext {
             soils,
             settings: *settings,
@@ -348,6 +354,7 @@ impl Terramech {
                     impulse_joints: &mut *impulse_joints,
                     anchor: &mut *anchor,
                     saved: &mut *saved,
+                    presses: &mut *presses,
                 };
                 pre_step_wheel(wheel, &context, world);
             }
@@ -371,9 +378,12 @@ impl Terramech {
                 colliders,
                 filter,
             );
-            raycast::pre_step(vehicle, &context, &queries, tables, touches, pushes);
+            raycast::pre_step(
+                vehicle, &context, &queries, tables, touches, pushes, presses,
+            );
         }
         raycast::apply(pushes, saved, bodies);
+        soils.press(presses);
     }
 
     /// After the Rapier step: restores the bodies' user forces and reads the
@@ -422,10 +432,15 @@ pub(crate) struct StepMemory {
     pub normal: f32,
     /// Whether that force sat at its row's bound.
     pub normal_at_bound: bool,
-    /// The sinkage at the step's start \[m\].
+    /// The sinkage at the step's start below the collider's own surface
+    /// \[m\].
     pub sinkage: f32,
-    /// What the soil under the wheel has yielded to.
+    /// What the soil under the wheel has yielded to, its sinkage below the
+    /// collider's own surface.
     pub yield_memory: YieldMemory,
+    /// The direction it last travelled along its heading, +-1
+    /// ([`rut::travel_sign`]).
+    pub travel: f32,
 }
 
 /// One Rapier step of a caller's step under the stepping strategy, from
@@ -462,6 +477,7 @@ struct WheelWorld<'a> {
     impulse_joints: &'a mut ImpulseJointSet,
     anchor: &'a mut Option<RigidBodyHandle>,
     saved: &'a mut Vec<SavedForces>,
+    presses: &'a mut Vec<(ColliderHandle, crate::record::Press)>,
 }
 
 /// The stages for one awake wheel.
@@ -473,21 +489,13 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         impulse_joints,
         anchor,
         saved,
+        presses,
     } = world;
-    // The normal rows' bounds follow what carried the wheel and how fast
-    // it sank in the step before.
     let memory = wheel.memory;
-    let previous = rows::PreviousStep {
-        normal: memory.normal,
-        normal_at_bound: memory.normal_at_bound,
-        sinkage: memory.sinkage,
-        dt: context.dt,
-        gravity: context.gravity,
-        memory: memory.yield_memory,
-    };
     // Out of contact, the soil keeps what it yielded to.
     let lost = StepMemory {
         yield_memory: memory.yield_memory,
+        travel: memory.travel,
         ..StepMemory::default()
     };
     wheel.explicit = None;
@@ -499,17 +507,60 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         wheel.telemetry = WheelTelemetry::default();
         return;
     };
+    let settings = &context.settings;
+    let half_width = 0.5 * wheel.geometry.width() as f32;
+    let travel = rut::travel_sign(
+        kinematics.u_forward,
+        settings.slip_speed_floor,
+        memory.travel,
+    );
+    let record = context.soils.record(contact.frame.soil);
+    let rut = record
+        .zip(colliders.get(contact.frame.soil))
+        .and_then(|(record, collider)| {
+            rut::sample(
+                record,
+                &query::collider_pose_ws(collider, bodies),
+                &contact.frame,
+                travel,
+                wheel.radius(),
+                half_width,
+                contact.frame.sinkage,
+            )
+        });
+    let rut_depth = rut.map_or(0.0, |r| r.depth);
+    // The soil's surface is the rut's floor: sinkage and what the soil
+    // yielded to are the law's from there, remembered from the collider's
+    // surface, so that a rut deepening under a wheel does not move what it
+    // remembers.
+    let sinkage = contact.frame.sinkage - rut_depth;
+    if sinkage <= 0.0 {
+        joints::disable(wheel, impulse_joints);
+        wheel.memory = StepMemory { travel, ..lost };
+        wheel.telemetry = WheelTelemetry::default();
+        return;
+    }
+    // The normal rows' bounds follow what carried the wheel and how fast
+    // it sank in the step before.
+    let previous = rows::PreviousStep {
+        normal: memory.normal,
+        normal_at_bound: memory.normal_at_bound,
+        sinkage: (memory.sinkage - rut_depth).max(0.0),
+        dt: context.dt,
+        gravity: context.gravity,
+        memory: memory.yield_memory.shifted(-rut_depth),
+    };
     let terrain_body = match contact.soil_body {
         Some(body) => body,
         None => *anchor.get_or_insert_with(|| bodies.insert(RigidBodyBuilder::fixed())),
     };
-    let settings = &context.settings;
     let inputs = evaluate::Inputs {
         model: &contact.model,
         geometry: &wheel.geometry,
         mode: wheel.mode,
         regularization: wheel.regularization,
-        sinkage: contact.frame.sinkage,
+        sinkage,
+        rut_depth,
         kinematics,
         slip_speed_floor: settings.slip_speed_floor,
         substep_dt: context.substep_dt,
@@ -539,9 +590,24 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         normal: evaluation.soil.desired.normal.max(0.0) as f32,
         normal_at_bound: false,
         sinkage: contact.frame.sinkage,
-        yield_memory: rows.memory,
+        yield_memory: rows.memory.shifted(rut_depth),
+        travel,
     };
     wheel.rows = rows.rows;
+    if let (Some(rut), Some(record)) = (rut, record) {
+        let depth = contact.model.plastic_sinkage(
+            &wheel.geometry,
+            f64::from(contact.frame.sinkage),
+            evaluation.slip.ratio,
+            0.0,
+        ) as f32;
+        let travelled = kinematics.u_forward * context.dt;
+        let cell = record.settings().cell_size;
+        presses.push((
+            contact.frame.soil,
+            rut.press(half_width, depth, travelled, cell),
+        ));
+    }
     let pair = ForcePair {
         wheel_body: contact.body,
         terrain_body,
@@ -570,7 +636,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
             }
         }
     }
-    wheel.telemetry = report::before_step(&evaluation, &rows, &contact);
+    wheel.telemetry = report::before_step(&evaluation, &rows, &contact, rut_depth);
 }
 
 #[cfg(test)]

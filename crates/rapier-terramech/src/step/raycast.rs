@@ -9,7 +9,9 @@ use super::StepContext;
 use super::evaluate::{Inputs, evaluate};
 use super::forces::{self, ForcePair, SavedForces};
 use super::query::{self, ContactFrame, WheelShape};
+use super::rut;
 use super::state::Kinematics;
+use crate::record::Press;
 use crate::telemetry::{ComponentTelemetry, ReactionComponent, WheelTelemetry};
 use crate::vehicle::{GroundQuery, RaycastWheel, RaycastWheelTelemetry, SoilVehicle};
 use crate::wheel::{ApplicationMode, Regularization};
@@ -110,6 +112,18 @@ pub(crate) struct Touch {
     /// its step-start pose \[m\].
     l: f32,
     sinkage: f32,
+    /// The wheel on its soil's record, if the soil keeps one.
+    rut: Option<TouchRut>,
+}
+
+/// A touching wheel on its soil's record.
+#[derive(Debug, Clone, Copy)]
+struct TouchRut {
+    sample: rut::RutSample,
+    law: terramech::UnloadingLaw,
+    /// How far the hub moves along the heading in the step \[m\].
+    travelled: f32,
+    cell_size: f32,
 }
 
 /// The normal row: the suspension and the soil under it against the
@@ -517,6 +531,7 @@ pub(crate) fn pre_step(
     tables: &mut Vec<ContactTable>,
     touches: &mut Vec<Option<Touch>>,
     pushes: &mut Vec<Push>,
+    presses: &mut Vec<(ColliderHandle, Press)>,
 ) {
     let Some(body) = queries.bodies.get(vehicle.chassis) else {
         return;
@@ -596,7 +611,7 @@ pub(crate) fn pre_step(
         if let Some(touch) = touch
             && let Some(push) = solved.next()
         {
-            finish(wheel, touch, push);
+            finish(wheel, touch, push, presses);
         }
     }
 }
@@ -833,11 +848,6 @@ fn suspend(
     };
     let frame = ground.frame;
     let cos = (-direction_ws.dot(frame.normal_ws)).max(MIN_SUSPENSION_COS);
-    let l_query = (ground.centre_ws - top_ws).dot(direction_ws);
-    let l_touch = l_query - frame.sinkage / cos;
-    if l_free <= l_touch {
-        return airborne(wheel, brake(spin));
-    }
     let ground_body = ground.body.and_then(|b| queries.bodies.get(b));
     let ground_velocity = |p: Vector| ground_body.map_or(Vector::ZERO, |b| b.velocity_at_point(p));
     let relative = |p: Vector| chassis.velocity_at(p) - ground_velocity(p);
@@ -854,6 +864,36 @@ fn suspend(
         mass: 0.0,
     };
     let floor = context.settings.slip_speed_floor;
+    wheel.travel = rut::travel_sign(u_centre, floor, wheel.travel);
+    // On a soil that remembers, the surface is the rut's floor and the
+    // wheel's sinkage is remembered from the collider's surface.
+    let record = ground.model.and(context.soils.record(frame.soil));
+    let rut = record
+        .zip(queries.colliders.get(frame.soil))
+        .and_then(|(record, collider)| {
+            let sample = rut::sample(
+                record,
+                &query::collider_pose_ws(collider, queries.bodies),
+                &frame,
+                wheel.travel,
+                r,
+                shape.half_width,
+                frame.sinkage,
+            )?;
+            let law = ground.model?.unloading_law(&wheel.geometry, 0.0)?;
+            Some(TouchRut {
+                sample,
+                law,
+                travelled: u_centre * h,
+                cell_size: record.settings().cell_size,
+            })
+        });
+    let rut_depth = rut.map_or(0.0, |t| t.sample.depth);
+    let l_query = (ground.centre_ws - top_ws).dot(direction_ws);
+    let l_touch = l_query - (frame.sinkage - rut_depth) / cos;
+    if l_free <= l_touch {
+        return airborne(wheel, brake(spin));
+    }
     // The suspension's length where it carries what the ground bears, and
     // the bounds of the rows along the ground.
     let (l, l_start, evaluation, traction, bounds, lateral_damping, soil_stiffness) = match ground
@@ -874,6 +914,7 @@ fn suspend(
                         mode: ApplicationMode::Implicit,
                         regularization: Regularization::NONE,
                         sinkage: sinkage.clamp(MIN_LINEARISATION_SINKAGE * r, r),
+                        rut_depth,
                         kinematics,
                         slip_speed_floor: floor,
                         substep_dt: h,
@@ -904,7 +945,8 @@ fn suspend(
             // A wheel meeting the soil starts where its suspension and the
             // soil's law balance at the chassis' pose (a few Newton steps on
             // the law alone); after that the soil's yield is its memory.
-            let (z_prev, l_start) = match wheel.sinkage {
+            let (z_prev, l_start) = match wheel.sinkage.map(|z| z - rut_depth).filter(|&z| z > 0.0)
+            {
                 Some(z) => (z, l_prev),
                 None => {
                     let mut z = ((l_prev - l_touch) * cos).clamp(0.0, r);
@@ -1069,6 +1111,7 @@ fn suspend(
         axle_ws,
         l,
         sinkage: ((l - l_touch) * cos).clamp(0.0, r),
+        rut,
     })
 }
 
@@ -1149,7 +1192,12 @@ fn rows(
 
 /// Writes a wheel's state and telemetry from its solved rows; rows that
 /// came out non-finite apply nothing and stop the wheel.
-fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
+fn finish(
+    wheel: &mut RaycastWheel,
+    touch: &Touch,
+    push: &mut Push,
+    presses: &mut Vec<(ColliderHandle, Press)>,
+) {
     let Touch {
         frame,
         soil,
@@ -1164,6 +1212,7 @@ fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
         axle_ws,
         l,
         sinkage,
+        rut,
         ..
     } = *touch;
     let rows = push.spin;
@@ -1189,7 +1238,17 @@ fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
     let (compaction, lateral) = (push.compaction.force, push.lateral.force);
     wheel.spin = spin;
     wheel.suspension_length = l;
-    wheel.sinkage = soil.then_some(sinkage);
+    let rut_depth = rut.map_or(0.0, |t| t.sample.depth);
+    let total_sinkage = sinkage + rut_depth;
+    wheel.sinkage = soil.then_some(total_sinkage);
+    if let Some(t) = rut {
+        let depth = t.law.plastic_sinkage(f64::from(total_sinkage), 0.0) as f32;
+        let half_width = 0.5 * wheel.geometry.width() as f32;
+        presses.push((
+            frame.soil,
+            t.sample.press(half_width, depth, t.travelled, t.cell_size),
+        ));
+    }
     wheel.held = Some(HeldRows {
         traction,
         compaction,
@@ -1229,7 +1288,8 @@ fn finish(wheel: &mut RaycastWheel, touch: &Touch, push: &mut Push) {
         wheel: WheelTelemetry {
             in_contact: true,
             soil: soil.then_some(frame.soil),
-            sinkage,
+            sinkage: total_sinkage,
+            rut_depth,
             slip: evaluation.map_or(0.0, |e| e.slip.ratio as f32),
             slip_angle: evaluation.map_or(0.0, |e| e.slip_angle),
             contact_point_ws: frame.point_ws,

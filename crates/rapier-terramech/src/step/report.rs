@@ -10,7 +10,13 @@ use crate::telemetry::{ComponentTelemetry, WheelTelemetry};
 
 /// The telemetry of a wheel whose rows were just built; applied values
 /// follow after the step.
-pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -> WheelTelemetry {
+/// `rut_depth` \[m\] is the rut its front arc met.
+pub(crate) fn before_step(
+    e: &Evaluation,
+    rows: &Rows,
+    contact: &WheelContact,
+    rut_depth: f32,
+) -> WheelTelemetry {
     let d = &e.soil.desired;
     let desired = [
         d.normal.max(0.0) as f32,
@@ -40,6 +46,7 @@ pub(crate) fn before_step(e: &Evaluation, rows: &Rows, contact: &WheelContact) -
         in_contact: true,
         soil: Some(frame.soil),
         sinkage: frame.sinkage,
+        rut_depth,
         slip: e.slip.ratio as f32,
         slip_angle: e.slip_angle,
         contact_point_ws: frame.point_ws,

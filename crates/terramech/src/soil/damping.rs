@@ -7,14 +7,21 @@ use crate::wheel::Wheel;
 
 /// The wheel the default rate resistance is set for: r = 0.35 m,
 /// b = 0.25 m, carrying 320 kg under 9.81 m/s^2 (a quarter of a 1280 kg
-/// car). Only the default of
-/// [`WongReeceParams::damping_r`](super::WongReeceParams::damping_r) uses it.
+/// car). Only the defaults of
+/// [`WongReeceParams::damping_r`](super::WongReeceParams::damping_r) and
+/// [`WongReeceParams::unloading_modulus`](super::WongReeceParams::unloading_modulus)
+/// use it.
 pub const REFERENCE_WHEEL: ReferenceWheel = ReferenceWheel {
     radius: 0.35,
     width: 0.25,
     mass: 320.0,
     gravity: 9.81,
 };
+
+/// The elastic rebound of [`REFERENCE_WHEEL`] from its static sinkage, as
+/// a fraction of it, that sets the default unloading modulus
+/// ([`WongReeceSoil::reference_unloading_modulus`]).
+pub const REFERENCE_REBOUND: f64 = 0.02;
 
 /// A wheel and its load; see [`REFERENCE_WHEEL`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +62,48 @@ impl WongReeceSoil {
     /// The reference wheel's load on the Moon (1.62 m/s^2) gives about
     /// zeta = 0.8; heavier loads on the same patch give less.
     pub fn reference_damping_r(&self) -> f64 {
+        let (wheel, z) = self.reference_static_sinkage();
+        let ReferenceWheel { width, mass, .. } = REFERENCE_WHEEL;
+        let stiffness = self.bearing_stiffness(&wheel, z, 0.0).max(0.0);
+        let length = self
+            .contact_angles(&wheel, z, 0.0)
+            .patch_length(wheel.radius());
+        let damping_r = 2.0 * (mass * stiffness).sqrt() / (width * length);
+        if damping_r.is_finite() {
+            damping_r.min(MODULUS_MAX)
+        } else {
+            0.0
+        }
+    }
+
+    /// The unloading-reloading modulus whose elastic rebound from
+    /// [`REFERENCE_WHEEL`]'s static sinkage z is [`REFERENCE_REBOUND`] of
+    /// it: K_u = sigma(z) / (0.02 z), sigma(z) the virgin pressure there
+    /// \[Pa/m\].
+    ///
+    /// Chrono's SCM examples give stiffer soils: K = 4e8 Pa/m on the Land
+    /// Locomotion Lab's dry sand (`Soil_Params` of its Python vehicle
+    /// demos) rebounds 0.14 mm from 56.8 kPa at 5 cm, 0.3% of the sinkage,
+    /// which leaves a rut indistinguishable from the sinkage. 2% is a
+    /// choice of this crate, stiff against the virgin curve (about 50
+    /// times its secant there) and a rebound a multi-pass test resolves;
+    /// set [`WongReeceParams::unloading_modulus`](super::WongReeceParams::unloading_modulus)
+    /// from measurements where they exist.
+    pub fn reference_unloading_modulus(&self) -> f64 {
+        let (wheel, z) = self.reference_static_sinkage();
+        let n = self.sinkage_exponent(0.0);
+        let sigma = self.params().pressure.modulus(wheel.width(), n) * z.powf(n);
+        let modulus = sigma / (REFERENCE_REBOUND * z);
+        if modulus.is_finite() && modulus > 0.0 {
+            modulus.min(MODULUS_MAX)
+        } else {
+            MODULUS_MAX
+        }
+    }
+
+    /// [`REFERENCE_WHEEL`] and the sinkage that carries its load at rest
+    /// \[m\] (its radius when the soil cannot).
+    fn reference_static_sinkage(&self) -> (Wheel, f64) {
         let ReferenceWheel {
             radius,
             width,
@@ -69,13 +118,6 @@ impl WongReeceSoil {
         } else {
             radius
         };
-        let stiffness = self.bearing_stiffness(&wheel, z, 0.0).max(0.0);
-        let length = self.contact_angles(&wheel, z, 0.0).patch_length(radius);
-        let damping_r = 2.0 * (mass * stiffness).sqrt() / (width * length);
-        if damping_r.is_finite() {
-            damping_r.min(MODULUS_MAX)
-        } else {
-            0.0
-        }
+        (wheel, z)
     }
 }

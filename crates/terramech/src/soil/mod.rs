@@ -8,7 +8,7 @@ mod presets;
 mod wong_reece;
 
 pub use cone_index::{ConeIndexParams, ConeIndexSoil};
-pub use damping::{REFERENCE_WHEEL, ReferenceWheel};
+pub use damping::{REFERENCE_REBOUND, REFERENCE_WHEEL, ReferenceWheel};
 pub use presets::Preset;
 pub(crate) use presets::TEXTBOOK_THETA_M;
 pub use wong_reece::{

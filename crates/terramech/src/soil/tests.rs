@@ -97,7 +97,7 @@ fn bekker_and_reece_agree_for_n_one() {
 
 #[test]
 fn invalid_parameters_name_their_field() {
-    let cases: [(WongReeceParams, &str); 9] = [
+    let cases: [(WongReeceParams, &str); 10] = [
         (WongReeceParams { n: 0.0, ..table1() }, "n"),
         (
             WongReeceParams {
@@ -147,6 +147,13 @@ fn invalid_parameters_name_their_field() {
                 ..table1()
             },
             "damping_r",
+        ),
+        (
+            WongReeceParams {
+                unloading_modulus: Some(0.0),
+                ..table1()
+            },
+            "unloading_modulus",
         ),
         (
             WongReeceParams {

@@ -224,6 +224,26 @@ pub struct WongReeceParams {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub damping_r: Option<f64>,
+    /// Unloading-reloading modulus K_u \[Pa/m\], in (0, 1e12]: soil loaded
+    /// to a pressure sigma_max and unloaded springs back along
+    /// sigma = K_u (z - z_p), z_p = z_max - sigma_max / K_u its plastic
+    /// sinkage, and reloads along the same line until it meets the virgin
+    /// pressure-sinkage curve again. It is the elastic stiffness K of the
+    /// Soil Contact Model (Krenn and Hirzinger 2009; Chrono's `SCMTerrain`,
+    /// "elastic stiffness (Pa/m), before plastic yield, must be > Kphi"),
+    /// one constant per soil: Wong's measured unloading slope grows with
+    /// the sinkage it starts from (k_u = k_0 + A_u z_u, Wong, "Theory of
+    /// Ground Vehicles", 4th ed., sec. 2.4.3), which a deformation record
+    /// would have to store per point as a second value. Only a soil that
+    /// remembers its deformation (a record in the Rapier plugin, or a
+    /// `rut_depth` in a [`crate::ContactState`]) uses it. `None` (the
+    /// default, and a soil file without the key) takes
+    /// [`WongReeceSoil::reference_unloading_modulus`].
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub unloading_modulus: Option<f64>,
     /// Lateral shear deformation modulus K_y \[m\], in (0, 10]: the K of
     /// Janosi-Hanamoto for the shear across the wheel (Ishigami et al.
     /// 2007, J. Field Robotics 24(3), who measured K_y below K_x). `None`
@@ -265,6 +285,7 @@ pub struct WongReeceSoil {
     params: WongReeceParams,
     tan_phi: f64,
     damping_r: f64,
+    unloading_modulus: f64,
 }
 
 impl WongReeceSoil {
@@ -284,6 +305,7 @@ impl WongReeceSoil {
     ///     theta_m: ThetaMLaw::Ratio { c0: 0.4, c1: 0.15 },
     ///     rebound_ratio: 0.0,
     ///     damping_r: None,
+    ///     unloading_modulus: None,
     ///     shear_modulus_ky: None,
     ///     bulk_density: None,
     ///     slip_sinkage: None,
@@ -330,6 +352,14 @@ impl WongReeceSoil {
                 Domain::Closed(0.0, MODULUS_MAX),
             )?;
         }
+        if let Some(k_u) = params.unloading_modulus {
+            check(
+                "unloading_modulus",
+                k_u,
+                "Pa/m",
+                Domain::LeftOpen(0.0, MODULUS_MAX),
+            )?;
+        }
         if let Some(ky) = params.shear_modulus_ky {
             check("shear_modulus_ky", ky, "m", Domain::LeftOpen(0.0, 10.0))?;
         }
@@ -348,10 +378,14 @@ impl WongReeceSoil {
             params,
             tan_phi: params.friction_angle.tan(),
             damping_r: 0.0,
+            unloading_modulus: 0.0,
         };
         soil.damping_r = params
             .damping_r
             .unwrap_or_else(|| soil.reference_damping_r());
+        soil.unloading_modulus = params
+            .unloading_modulus
+            .unwrap_or_else(|| soil.reference_unloading_modulus());
         Ok(soil)
     }
 
@@ -386,6 +420,13 @@ impl WongReeceSoil {
     /// [`Self::reference_damping_r`] when it is `None`.
     pub fn damping_r(&self) -> f64 {
         self.damping_r
+    }
+
+    /// The unloading-reloading modulus K_u in force \[Pa/m\]: the
+    /// parameter, or [`Self::reference_unloading_modulus`] when it is
+    /// `None`.
+    pub fn unloading_modulus(&self) -> f64 {
+        self.unloading_modulus
     }
 }
 

@@ -30,6 +30,8 @@ pub struct Reference {
     pub big_ky: f64,
     pub dozing_c: f64,
     pub dozing_gamma: f64,
+    /// In a rut: its depth z_p [m] and the unloading modulus K_u [Pa/m].
+    pub rut: Option<(f64, f64)>,
 }
 
 impl Reference {
@@ -98,6 +100,25 @@ impl Reference {
             big_ky: p.shear_modulus_ky.unwrap_or(p.shear_modulus_k),
             dozing_c,
             dozing_gamma,
+            rut: None,
+        }
+    }
+
+    /// The reference of a wheel `z` below the floor of a rut `rut_depth`
+    /// deep in a soil of unloading modulus `k_u` [Pa/m]: the rim `zeta`
+    /// below the floor meets min(K_u zeta, k (zeta + z_p)^n), the soil's
+    /// reloading line until it meets the virgin curve.
+    pub fn in_rut(
+        p: &WongReeceParams,
+        wheel: &Wheel,
+        z: f64,
+        slip: f64,
+        rut_depth: f64,
+        k_u: f64,
+    ) -> Self {
+        Self {
+            rut: Some((rut_depth, k_u)),
+            ..Self::new(p, wheel, z, slip)
         }
     }
 
@@ -173,6 +194,29 @@ impl Reference {
     /// scanning), where the integrands are not smooth.
     fn pieces(&self) -> Vec<(f64, f64)> {
         let mut cuts = vec![self.theta_r, self.theta_m, self.theta_f];
+        // In a rut, where the reloading line meets the virgin curve (by
+        // bisection on the front arc) and its image behind theta_m.
+        if let Some((z_p, k_u)) = self.rut {
+            let gap = |t: f64| {
+                let zeta = self.r * (t.cos() - self.theta_f.cos());
+                k_u * zeta - self.k * (zeta + z_p).powf(self.n)
+            };
+            let (mut lo, mut hi) = (self.theta_m, self.theta_f);
+            if gap(lo) > 0.0 {
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if gap(mid) > 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let kink = 0.5 * (lo + hi);
+                cuts.push(kink);
+                let f = (self.theta_f - kink) / (self.theta_f - self.theta_m);
+                cuts.push(self.theta_r + f * (self.theta_m - self.theta_r));
+            }
+        }
         let n = 4000;
         let jx = |t: f64| self.displacement(t).0;
         for m in 0..n {
@@ -202,10 +246,11 @@ impl Reference {
             self.theta_f
                 - (t - self.theta_r) / (self.theta_m - self.theta_r) * (self.theta_f - self.theta_m)
         };
-        self.k
-            * (self.r * (eq.cos() - self.theta_f.cos()))
-                .max(0.0)
-                .powf(self.n)
+        let zeta = (self.r * (eq.cos() - self.theta_f.cos())).max(0.0);
+        match self.rut {
+            None => self.k * zeta.powf(self.n),
+            Some((z_p, k_u)) => (k_u * zeta).min(self.k * (zeta + z_p).powf(self.n)),
+        }
     }
 
     pub fn tau(&self, t: f64) -> f64 {

@@ -82,6 +82,17 @@ pub(crate) struct YieldMemory {
     pub hard: bool,
 }
 
+impl YieldMemory {
+    /// The memory with its sinkage moved by `by` \[m\] (a rut's depth, to
+    /// or from the collider's surface), held at 0.
+    pub(crate) fn shifted(self, by: f32) -> Self {
+        Self {
+            yield_sinkage: (self.yield_sinkage + by).max(0.0),
+            ..self
+        }
+    }
+}
+
 impl PreviousStep {
     /// The sinkage the soil has yielded to, now that the wheel is at
     /// `sinkage` \[m\] on a soil whose law there is `bearing`: what it had
