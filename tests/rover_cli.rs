@@ -22,9 +22,18 @@ fn headless_course_prints_its_json_line() {
         let json = common::last_json_line(&out);
         common::assert_fields(
             &json,
-            &["distance_m", "max_sinkage_m", "mean_slip", "steps"],
+            &[
+                "distance_m",
+                "max_sinkage_m",
+                "mean_slip",
+                "max_rut_depth_m",
+                "rut_area_m2",
+                "steps",
+            ],
             &["finite", "upright"],
         );
+        // The soils keep no record unless asked to.
+        assert_eq!(json["rut_area_m2"], 0.0, "{vehicle}");
         // Exit 0 means a finite run that stayed upright.
         assert_eq!(json["finite"], true, "{vehicle}");
         assert_eq!(json["upright"], true, "{vehicle}");
@@ -68,4 +77,26 @@ fn bad_flags_exit_2() {
             (&["--bogus"], "--bogus"),
         ],
     );
+}
+
+/// With `--ruts`, the soils keep the rover's tracks: the record's deepest
+/// rut holds most of the deepest sinkage (the soil's rebound is a few
+/// percent; the record also keeps the rover's settling before the course,
+/// which the sinkage does not count), and the tracks cover at least half
+/// the four wheels' width along the distance driven.
+#[test]
+fn with_ruts_the_json_line_reports_the_tracks() {
+    let out = run(&["--headless", "--seconds", "8", "--ruts"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = common::last_json_line(&out);
+    let number = |key: &str| json[key].as_f64().unwrap();
+    let (depth, sinkage) = (number("max_rut_depth_m"), number("max_sinkage_m"));
+    assert!(depth > 0.5 * sinkage && depth < 2.0 * sinkage, "{json:?}");
+    // Four 0.25 m wide tracks, half of them at least.
+    let area = number("rut_area_m2");
+    assert!(area > 0.5 * 4.0 * 0.25 * number("distance_m"), "{json:?}");
 }
