@@ -13,6 +13,7 @@
 //! for its ray-cast twin and back, R resets. Drag with the left mouse
 //! button to orbit the camera, scroll to zoom.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -21,7 +22,7 @@ use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::Velocity;
 use bevy_terramech::{
-    ModelKind, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
+    ModelKind, PatchColour, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
     TerramechDebugPlugin, TerramechState,
 };
 use clap::Parser;
@@ -199,7 +200,16 @@ fn interactive(
         }),
         ..WindowPlugin::default()
     }))
-    .add_plugins(TerramechDebugPlugin::default())
+    .add_plugins(TerramechDebugPlugin {
+        // On soil that remembers, the patches show where the ruts spare
+        // the wheels compaction.
+        patch_colour: if setup.ruts {
+            PatchColour::Compaction
+        } else {
+            PatchColour::Plain
+        },
+        ..TerramechDebugPlugin::default()
+    })
     .insert_resource(setup)
     .insert_resource(Terrain(heightmap))
     .insert_resource(Orbit {
@@ -218,8 +228,10 @@ fn interactive(
             switch_keys,
             attach_rover_meshes,
             place_raycast_wheels,
+            draw_ruts,
         ),
-    );
+    )
+    .init_resource::<RutTiles>();
     add_rover_physics(&mut app, DT);
     if let Some(path) = screenshot {
         app.insert_resource(ScreenshotPlan {
@@ -287,6 +299,124 @@ fn spawn_scene(
             })),
         ));
     }
+}
+
+/// The tracks drawn so far, per soil entity: the record's version they
+/// show and an entity per tile.
+#[derive(Resource, Default)]
+struct RutTiles {
+    drawn: HashMap<Entity, (u64, HashMap<[i32; 2], Entity>)>,
+    material: Option<Handle<StandardMaterial>>,
+}
+
+/// How far above the terrain mesh the tracks are drawn \[m\]: the mesh's
+/// samples are metres apart and cannot carry a 5 cm rut, so the tracks
+/// are a layer on it, shaded by depth.
+const TRACK_LIFT: f32 = 0.01;
+
+/// The rut depth drawn darkest \[m\].
+const TRACK_FULL_DEPTH: f32 = 0.06;
+
+/// Redraws the tiles of the soils' records that changed since they were
+/// last drawn (all of a record's after it forgot some).
+fn draw_ruts(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    state: Res<TerramechState>,
+    soils: Query<
+        (
+            Entity,
+            &bevy_rapier3d::prelude::RapierColliderHandle,
+            &Transform,
+        ),
+        With<SoilCollider>,
+    >,
+    heightmap: Res<Terrain>,
+    mut tiles: ResMut<RutTiles>,
+) {
+    let tiles = &mut *tiles;
+    let material = tiles
+        .material
+        .get_or_insert_with(|| {
+            materials.add(StandardMaterial {
+                base_color: Color::WHITE,
+                perceptual_roughness: 1.0,
+                ..StandardMaterial::default()
+            })
+        })
+        .clone();
+    for (soil, handle, transform) in &soils {
+        let Some(record) = state.plugin.soils.record(handle.0) else {
+            continue;
+        };
+        let (version, drawn) = tiles.drawn.entry(soil).or_default();
+        if record.forgot_at() > *version {
+            for (_, entity) in drawn.drain() {
+                commands.entity(entity).despawn();
+            }
+            *version = 0;
+        }
+        let cell = record.settings().cell_size;
+        for tile in record.tiles_changed_since(*version) {
+            let mesh = meshes.add(track_mesh(&tile, cell, transform.translation, &heightmap));
+            match drawn.get(&tile.index) {
+                Some(&entity) => {
+                    commands.entity(entity).insert(Mesh3d(mesh));
+                }
+                None => {
+                    let entity = commands
+                        .spawn((
+                            Mesh3d(mesh),
+                            MeshMaterial3d(material.clone()),
+                            Transform::default(),
+                        ))
+                        .id();
+                    drawn.insert(tile.index, entity);
+                }
+            }
+        }
+        *version = record.version();
+    }
+}
+
+/// One tile's rutted cells as quads on the terrain mesh, darker where the
+/// rut is deeper; the record's plane is the heightfield's local x-z, whose
+/// origin is at `offset`.
+fn track_mesh(
+    tile: &rapier_terramech::record::TileView<'_>,
+    cell: f32,
+    offset: Vec3,
+    heightmap: &Heightmap,
+) -> Mesh {
+    let (mut positions, mut colors, mut indices) = (Vec::new(), Vec::new(), Vec::new());
+    let side = rapier_terramech::record::TILE_CELLS;
+    for (k, &depth) in tile.depth.iter().enumerate() {
+        if depth <= 0.0 {
+            continue;
+        }
+        let (i, j) = ((k / side) as f32, (k % side) as f32);
+        let x = offset.x + tile.origin[0] + (i + 0.5) * cell;
+        let z = offset.z + tile.origin[1] + (j + 0.5) * cell;
+        let shade = (depth / TRACK_FULL_DEPTH).min(1.0);
+        let color = LinearRgba::from(Color::srgb(0.5, 0.42, 0.3))
+            .mix(&LinearRgba::from(Color::srgb(0.16, 0.12, 0.08)), shade);
+        let base = positions.len() as u32;
+        for (a, b) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
+            let (px, pz) = (x + a * cell, z + b * cell);
+            positions.push([px, heightmap.surface_at(px, pz) + TRACK_LIFT, pz]);
+            colors.push(color.to_f32_array());
+        }
+        indices.extend_from_slice(&[base, base + 2, base + 1, base, base + 3, base + 2]);
+    }
+    Mesh::new(
+        bevy::mesh::PrimitiveTopology::TriangleList,
+        bevy::asset::RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colors)
+    .with_inserted_indices(bevy::mesh::Indices::U32(indices))
+    .with_computed_smooth_normals()
 }
 
 /// A wheel just spawned: a wheel body's collider, or a ray-cast wheel's

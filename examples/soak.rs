@@ -35,7 +35,10 @@ const NORMAL_LIMIT_WEIGHTS: f32 = 20.0;
 ///
 /// Prints one JSON line: simulated_s, steps, commands, respawns,
 /// distance_m, max_speed_mps, max_sinkage_m, max_slip, max_normal_n,
-/// clamped_wheel_steps, finite, wall_s. Exits 1 when a state went
+/// clamped_wheel_steps, first_minute_step_us and last_minute_step_us (the
+/// mean wall time of a step over the first and the last simulated minute),
+/// max_rut_depth_m, rut_area_m2 and record_bytes (the soils' records, with
+/// --ruts), finite, wall_s. Exits 1 when a state went
 /// non-finite or a normal force passed 10 rover weights, 2 on bad flags.
 #[derive(Debug, Parser)]
 #[command(name = PROGRAM)]
@@ -49,6 +52,9 @@ struct Args {
     /// The rover's wheels: bodies on joints, or its ray-cast twin.
     #[arg(long, value_enum, default_value_t)]
     vehicle: Vehicle,
+    /// Let the soils remember the rover's ruts (the demo's records).
+    #[arg(long)]
+    ruts: bool,
 }
 
 /// xorshift64*: reproducible commands without a dependency.
@@ -89,6 +95,7 @@ fn main() -> ExitCode {
     let start = Instant::now();
     let setup = RoverSetup {
         vehicle: args.vehicle,
+        ruts: args.ruts,
         ..RoverSetup::default()
     };
     let Some(mut app) = headless_app(setup, heightmap, DT) else {
@@ -98,7 +105,10 @@ fn main() -> ExitCode {
     let mut random = Random(args.seed.max(1).wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
     let steps = (args.minutes * 60.0 / DT).round() as u64;
     let (mut commands, mut respawns, mut hold) = (0u64, 0u64, 0u64);
-    for _ in 0..steps {
+    // Wall time of the steps of the first and the last simulated minute [s].
+    let minute = (60.0 / DT).round() as u64;
+    let (mut first_minute, mut last_minute) = (0.0f64, 0.0f64);
+    for step in 0..steps {
         if hold == 0 {
             *app.world_mut().resource_mut::<Drive>() = Drive {
                 throttle: random.between(-1.0, 1.0),
@@ -108,7 +118,15 @@ fn main() -> ExitCode {
             commands += 1;
         }
         hold -= 1;
+        let timer = Instant::now();
         app.update();
+        let took = timer.elapsed().as_secs_f64();
+        if step < minute {
+            first_minute += took;
+        }
+        if step + minute >= steps {
+            last_minute += took;
+        }
         let world = app.world_mut();
         let transform = world
             .query_filtered::<&Transform, With<RoverChassis>>()
@@ -142,10 +160,15 @@ fn main() -> ExitCode {
         .map_or(0.0, |c| c.gravity.length());
     let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * gravity;
     let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
+    let (rut_depth, rut_area, record_bytes) =
+        ruts(world.resource::<bevy_terramech::TerramechState>());
+    let per_step_us = |total: f64| 1e6 * total / minute.min(steps).max(1) as f64;
     println!(
         "{{\"simulated_s\":{},\"steps\":{},\"commands\":{commands},\"respawns\":{respawns},\
          \"distance_m\":{},\"max_speed_mps\":{},\"max_sinkage_m\":{},\"max_slip\":{},\
-         \"max_normal_n\":{},\"clamped_wheel_steps\":{},\"finite\":{},\"wall_s\":{:.1}}}",
+         \"max_normal_n\":{},\"clamped_wheel_steps\":{},\"first_minute_step_us\":{:.1},\
+         \"last_minute_step_us\":{:.1},\"max_rut_depth_m\":{rut_depth},\"rut_area_m2\":{rut_area},\
+         \"record_bytes\":{record_bytes},\"finite\":{},\"wall_s\":{:.1}}}",
         steps as f32 * DT,
         m.steps,
         m.distance,
@@ -154,6 +177,8 @@ fn main() -> ExitCode {
         m.max_slip,
         m.max_normal,
         m.clamped,
+        per_step_us(first_minute),
+        per_step_us(last_minute),
         m.finite,
         start.elapsed().as_secs_f32()
     );

@@ -133,3 +133,85 @@ fn an_elastic_soil_keeps_no_rut() {
     assert_eq!(rows[0].rut_depth, 0.0);
     assert!(close(rows[1].sinkage, rows[0].sinkage, 1e-3), "{rows:?}");
 }
+
+/// The four-wheel rover driving straight across the loose sand at 120 N m
+/// a wheel: with the soil's records on, its rear wheels run in the front
+/// wheels' ruts and meet less compaction resistance per newton of load
+/// than the front wheels (the law in a rut starts its arc at the rut's
+/// floor); without records they meet more (they carry more of the load
+/// and sink deeper). Forces are what the solver applied, over the run's
+/// second 4 s.
+#[test]
+fn the_rovers_rear_wheels_in_the_front_ruts_meet_less_compaction() {
+    use rapier_terramech::{ApplicationMode, ReactionComponent, RecordSettings, Regularization};
+    use rapier3d::prelude::*;
+    use terramech::Soil;
+    use testbed::rover::Rover;
+    use testbed::terrain::{Heightmap, SoilRegion, assets_dir};
+    use testbed::world::SoilWorld;
+
+    const TORQUE: f32 = 120.0;
+    let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
+    let compaction = |ruts: bool| {
+        let mut world = SoilWorld::new(1.0 / 60.0, true);
+        let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
+        let plugin = world.plugin.as_mut().unwrap();
+        for (collider, region) in terrain
+            .into_iter()
+            .zip([SoilRegion::Firm, SoilRegion::Loose])
+        {
+            let soil = Soil::load(assets_dir().join(region.asset_path())).unwrap();
+            plugin
+                .soils
+                .insert(collider, Model::WongReece(soil.wong_reece.unwrap()));
+            if ruts {
+                plugin
+                    .soils
+                    .keep_record(collider, RecordSettings::default())
+                    .unwrap();
+            }
+        }
+        let (x, y) = (-60.0, -15.0);
+        let ground = heightmap.height_at_z_up(x, y) + 0.05;
+        let rover = Rover::spawn_in(
+            &mut world,
+            Pose::from_translation(Vector::new(x, y, ground)),
+            ApplicationMode::Implicit,
+            Regularization::default(),
+        );
+        let (mut front, mut rear, mut moved) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64), 0.0f32);
+        for step in 0..480 {
+            rover.drive(&mut world.physics.bodies, [TORQUE; 4]);
+            world.step();
+            if step < 240 {
+                continue;
+            }
+            let plugin = world.plugin.as_ref().unwrap();
+            for (k, wheel) in rover.wheels.unwrap().into_iter().enumerate() {
+                let t = plugin.wheels.get(wheel).unwrap().telemetry();
+                let c = f64::from(t.component(ReactionComponent::Compaction).applied.abs());
+                let n = f64::from(t.component(ReactionComponent::Normal).applied);
+                let sums = if k < 2 { &mut front } else { &mut rear };
+                sums.0 += c;
+                sums.1 += n;
+            }
+            moved = world.physics.bodies[rover.chassis].translation().x - x;
+        }
+        let (front, rear) = (front.0 / front.1, rear.0 / rear.1);
+        println!(
+            "ruts {ruts}: compaction per load front {front:.3}, rear {rear:.3}, moved {moved:.1} m"
+        );
+        assert!(moved > 3.0, "the rover drove: {moved} m");
+        (front, rear)
+    };
+    let (front, rear) = compaction(true);
+    assert!(
+        rear < 0.8 * front,
+        "in the ruts, per newton of load: rear {rear} against front {front}"
+    );
+    let (front, rear) = compaction(false);
+    assert!(
+        rear > front,
+        "without ruts, per newton of load: rear {rear} against front {front}"
+    );
+}

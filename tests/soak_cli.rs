@@ -1,6 +1,7 @@
 //! The soak run as CI runs it: three simulated minutes of random driving
-//! stay finite and within the force limit; bad flags exit 2. The hour-long
-//! run is `cargo run --release --example soak -- --minutes 60`.
+//! on soils that remember stay finite and within the force limit, and
+//! leave tracks; bad flags exit 2. The hour-long run is
+//! `cargo run --release --example soak -- --minutes 60 --ruts`.
 
 mod common;
 
@@ -14,7 +15,15 @@ fn three_minutes_of_random_driving_stay_finite() {
 fn three_minutes_of(vehicle: &str) {
     let out = common::run_example(
         "soak",
-        &["--minutes", "3", "--seed", "7", "--vehicle", vehicle],
+        &[
+            "--minutes",
+            "3",
+            "--seed",
+            "7",
+            "--vehicle",
+            vehicle,
+            "--ruts",
+        ],
     );
     assert!(
         out.status.success(),
@@ -35,11 +44,20 @@ fn three_minutes_of(vehicle: &str) {
             "max_slip",
             "max_normal_n",
             "clamped_wheel_steps",
+            "first_minute_step_us",
+            "last_minute_step_us",
+            "max_rut_depth_m",
+            "rut_area_m2",
+            "record_bytes",
             "wall_s",
         ],
         &["finite"],
     );
     assert_eq!(json["finite"], true, "{vehicle}");
+    assert!(
+        json["record_bytes"].as_f64().unwrap() > 0.0,
+        "{vehicle}: no tracks"
+    );
     // 10800 steps of 1/60 s, summed in f32.
     let simulated = json["simulated_s"].as_f64().unwrap();
     assert!((simulated - 180.0).abs() < 1e-3, "simulated {simulated} s");

@@ -108,6 +108,10 @@ pub(crate) const WEIGHTS_8: [f64; 8] = [
 pub(crate) struct Rule {
     pub piece: (&'static [f64], &'static [f64]),
     pub mirrored: (&'static [f64], &'static [f64]),
+    /// For the pieces of an arc in a rut cut where the reloading line
+    /// meets the virgin curve: the normal stress rises linearly from the
+    /// rut's floor, without the zeta^n of virgin soil at the entry.
+    pub in_rut: (&'static [f64], &'static [f64]),
 }
 
 impl Rule {
@@ -116,12 +120,14 @@ impl Rule {
     pub const FULL: Rule = Rule {
         piece: (&NODES, &WEIGHTS),
         mirrored: (&NODES_14, &WEIGHTS_14),
+        in_rut: (&NODES_8, &WEIGHTS_8),
     };
     /// Half the nodes, for a [`crate::ContactTable`]'s nodes: the table's
     /// interpolation, at 1e-2 of the load, is what bounds its error.
     pub const TABLE: Rule = Rule {
         piece: (&NODES_8, &WEIGHTS_8),
         mirrored: (&NODES_8, &WEIGHTS_8),
+        in_rut: (&NODES_8, &WEIGHTS_8),
     };
 }
 

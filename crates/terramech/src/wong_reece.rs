@@ -468,6 +468,11 @@ impl WongReeceSoil {
             count += 1;
         }
         let kinks = integrand.reloading_kinks();
+        let piece = if kinks.iter().any(Option::is_some) {
+            rule.in_rut
+        } else {
+            rule.piece
+        };
         for kink in kinks.into_iter().flatten() {
             cuts[count] = kink;
             count += 1;
@@ -479,7 +484,7 @@ impl WongReeceSoil {
             cuts.sort_unstable_by(f64::total_cmp);
             let mut lo = angles.theta_r;
             for hi in cuts.iter().copied().chain([angles.theta_f]) {
-                integrand.add_piece(&mut acc, lo, hi, rule.piece);
+                integrand.add_piece(&mut acc, lo, hi, piece);
                 lo = hi;
             }
         }

@@ -59,15 +59,17 @@ fn a_rut_of_no_depth_is_virgin_soil() {
 
 /// Every resultant in a rut, within 1e-4 of its integral of absolute
 /// values from the adaptive reference: on the reloading line, across the
-/// kink where it meets the virgin curve, and on the curve.
+/// kink where it meets the virgin curve, and on the curve, driving and
+/// braking.
 #[test]
 fn the_in_rut_law_matches_an_adaptive_quadrature() {
     let wheel = Wheel::paper();
     let mut worst: f64 = 0.0;
     for (name, soil) in soils() {
         let k_u = soil.unloading_modulus();
-        for (z, rut_depth) in [(0.002, 0.03), (0.01, 0.02), (0.04, 0.01), (0.03, 0.1)] {
-            let law = soil.resultants_in_rut(&wheel, z, SLIP, SideSlip::default(), rut_depth);
+        let cases = [(0.002, 0.03), (0.01, 0.02), (0.04, 0.01), (0.03, 0.1)];
+        for ((z, rut_depth), slip) in cases.into_iter().flat_map(|c| [(c, SLIP), (c, -0.3)]) {
+            let law = soil.resultants_in_rut(&wheel, z, slip, SideSlip::default(), rut_depth);
             let got = [
                 law.f_sigma_x,
                 law.f_sigma_z,
@@ -76,14 +78,14 @@ fn the_in_rut_law_matches_an_adaptive_quadrature() {
                 law.t_tau,
                 law.shear_strength,
             ];
-            let reference = Reference::in_rut(soil.params(), &wheel, z, SLIP, rut_depth, k_u);
+            let reference = Reference::in_rut(soil.params(), &wheel, z, slip, rut_depth, k_u);
             let (want, l1) = reference.resultants();
             for q in 0..6 {
                 let error = (got[q] - want[q]).abs() / l1[q].max(1e-9);
                 worst = worst.max(error);
                 assert!(
                     error < 1e-4,
-                    "{name}, z {z}, rut {rut_depth}, resultant {q}: {} against {}",
+                    "{name}, z {z}, rut {rut_depth}, slip {slip}, resultant {q}: {} against {}",
                     got[q],
                     want[q]
                 );

@@ -126,6 +126,26 @@ impl Heightmap {
         self.heights[j * self.nx + i]
     }
 
+    /// The height \[m\] of the demo's render mesh at (x, z): linear over
+    /// its triangles, which split each cell of samples (i, j) along the
+    /// diagonal from (i + 1, j) to (i, j + 1).
+    pub fn surface_at(&self, x: f32, z: f32) -> f32 {
+        let (dx, dz) = self.spacing();
+        let fx = ((x + TERRAIN_X / 2.0) / dx).clamp(0.0, (self.nx - 1) as f32);
+        let fz = ((z + TERRAIN_Z / 2.0) / dz).clamp(0.0, (self.nz - 1) as f32);
+        let (i, j) = (
+            (fx as usize).min(self.nx - 2),
+            (fz as usize).min(self.nz - 2),
+        );
+        let (u, v) = (fx - i as f32, fz - j as f32);
+        let h = |di: usize, dj: usize| self.heights[(j + dj) * self.nx + i + di];
+        if u + v <= 1.0 {
+            h(0, 0) + u * (h(1, 0) - h(0, 0)) + v * (h(0, 1) - h(0, 0))
+        } else {
+            h(1, 1) + (1.0 - u) * (h(0, 1) - h(1, 1)) + (1.0 - v) * (h(1, 0) - h(1, 1))
+        }
+    }
+
     /// The rows of the firm region (z < 0) and of the loose one (z >= 0),
     /// sharing the middle row.
     pub fn region_rows(&self) -> [std::ops::Range<usize>; 2] {
