@@ -215,3 +215,83 @@ fn the_rovers_rear_wheels_in_the_front_ruts_meet_less_compaction() {
         "without ruts, per newton of load: rear {rear} against front {front}"
     );
 }
+
+/// A record lies in its collider's frame: a wheel resting on a trimesh
+/// soil carried by a moving body (both at 1 m/s) keeps pressing the same
+/// cells of it while both travel 2 m, so its rut stays one footprint.
+#[test]
+fn a_record_moves_with_its_collider() {
+    use rapier_terramech::{RecordAxis, RecordSettings, WheelBuilder};
+    use rapier3d::prelude::*;
+    use testbed::world::SoilWorld;
+
+    let mut world = SoilWorld::new(1.0 / 60.0, true);
+    let platform = world
+        .physics
+        .bodies
+        .insert(RigidBodyBuilder::kinematic_velocity_based().linvel(Vector::new(0.0, 1.0, 0.0)));
+    // Two triangles of the plane z = 0, 20 m square.
+    let vertices = vec![
+        Vector::new(-10.0, -10.0, 0.0),
+        Vector::new(10.0, -10.0, 0.0),
+        Vector::new(10.0, 10.0, 0.0),
+        Vector::new(-10.0, 10.0, 0.0),
+    ];
+    let soil = world.physics.colliders.insert_with_parent(
+        ColliderBuilder::trimesh(vertices, vec![[0, 1, 2], [0, 2, 3]]).unwrap(),
+        platform,
+        &mut world.physics.bodies,
+    );
+    let wheel_body = world.physics.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.0, 0.0, 0.3))
+            .linvel(Vector::new(0.0, 1.0, 0.0))
+            .additional_mass(40.0)
+            .can_sleep(false),
+    );
+    let collider = world.physics.colliders.insert_with_parent(
+        ColliderBuilder::ball(0.3).density(0.0),
+        wheel_body,
+        &mut world.physics.bodies,
+    );
+    let plugin = world.plugin.as_mut().unwrap();
+    plugin.soils.insert(
+        soil,
+        Model::WongReece(Preset::LeteSand.soil().wong_reece.unwrap()),
+    );
+    let settings = RecordSettings {
+        up: RecordAxis::Z,
+        ..RecordSettings::default()
+    };
+    plugin.soils.keep_record(soil, settings).unwrap();
+    let spec = WheelBuilder::new(collider, 0.3, 0.2)
+        .axle(Vector::X)
+        .build()
+        .unwrap();
+    plugin.wheels.insert(
+        spec,
+        &mut world.physics.colliders,
+        &mut world.physics.bodies,
+    );
+    for _ in 0..120 {
+        world.step();
+    }
+    let travelled = world.physics.bodies[platform].translation().y;
+    let wheel_y = world.physics.bodies[wheel_body].translation().y;
+    let record = world.plugin.as_ref().unwrap().soils.record(soil).unwrap();
+    println!(
+        "platform {travelled:.2} m, wheel {wheel_y:.2} m, rut {:.4} m over {:.4} m^2",
+        record.depth_at(0.0, 0.0),
+        record.rut_area()
+    );
+    assert!(
+        travelled > 1.9 && (wheel_y - travelled).abs() < 0.05,
+        "the wheel rode along"
+    );
+    assert!(
+        record.depth_at(0.0, 0.0) > 0.0,
+        "a rut under the wheel, in the platform's frame"
+    );
+    // The footprint: a patch of 0.2 m by a few cells, not a 2 m track.
+    assert!(record.rut_area() < 0.1, "{} m^2", record.rut_area());
+}
