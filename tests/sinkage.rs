@@ -245,3 +245,54 @@ fn pre_step_on(
     );
     *plugin.wheels.get(wheel_handle).unwrap().telemetry()
 }
+
+/// Two soil heightfields meeting along a shared edge at the same level,
+/// and a wheel resting on one of them 3 cm from the seam, its tread across
+/// it: it stands on the one under its centre with an upright normal at the
+/// static sinkage of that soil, never on the other's boundary edge (whose
+/// nearest point, taken as a plane, tilts towards the wheel).
+#[test]
+fn a_wheel_at_the_seam_of_two_soil_heightfields_stands_on_the_one_under_it() {
+    let mut world = PhysicsWorld::default(); // y up
+    // Each 4 m x 2 m, flat at y = 0: one spans z in [-2, 0], the other [0, 2].
+    let heights = rapier3d::parry::utils::Array2::new(5, 5, vec![0.0f32; 25]);
+    let field = |z: f32| {
+        ColliderBuilder::heightfield(heights.clone(), Vector::new(4.0, 1.0, 2.0))
+            .translation(Vector::new(0.0, 0.0, z))
+    };
+    let (_, near) = world.insert(RigidBodyBuilder::fixed(), field(1.0));
+    let (_, far) = world.insert(RigidBodyBuilder::fixed(), field(-1.0));
+    let (body, collider) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.0, 0.3, 0.03))
+            .additional_mass(40.0)
+            .can_sleep(false),
+        ColliderBuilder::ball(0.3).density(0.0),
+    );
+    let mut plugin = Terramech::new();
+    let sand = Model::WongReece(Preset::LeteSand.soil().wong_reece.unwrap());
+    plugin.soils.insert(near, sand);
+    plugin.soils.insert(far, sand);
+    let wheel = WheelBuilder::new(collider, 0.3, 0.25)
+        .axle(Vector::Z)
+        .build()
+        .unwrap();
+    let wheel = plugin
+        .wheels
+        .insert(wheel, &mut world.colliders, &mut world.bodies);
+    for _ in 0..120 {
+        plugin.step_world(&mut world, &(), &());
+    }
+    let t = plugin.wheels.get(wheel).unwrap().telemetry();
+    let load = 40.0 * world.gravity.length();
+    let expected = sand
+        .sinkage_for_load(&Wheel::new(0.3, 0.25).unwrap(), f64::from(load), 0.0)
+        .unwrap() as f32;
+    let depth = 0.3 - world.bodies[body].translation().y;
+    assert_eq!(t.soil, Some(near));
+    assert!(t.normal_ws.y > 0.999, "normal {:?}", t.normal_ws);
+    assert!(
+        (depth - expected).abs() < 0.05 * expected,
+        "{depth} m against {expected} m"
+    );
+}

@@ -240,6 +240,22 @@ pub(crate) fn contact_with(
     axle_ws: Vector,
     shape: WheelShape,
 ) -> Option<ContactFrame> {
+    // A heightfield is a surface over its footprint, not a solid: past its
+    // side its nearest point is its boundary edge, whose offset to the
+    // centre is no surface normal, and taken as a plane it tilts towards
+    // the wheel (at the seam of two soil heightfields, 24 degrees for the
+    // demo rover, into which the tread's corner sinks deeper than into the
+    // neighbour the wheel stands on).
+    if let Some(heightfield) = collider.shape().as_heightfield() {
+        let local = pose_ws.inverse_transform_point(centre_ws);
+        let footprint = heightfield.root_aabb();
+        let inside = |v: f32, lo: f32, hi: f32| (lo..=hi).contains(&v);
+        if !(inside(local.x, footprint.mins.x, footprint.maxs.x)
+            && inside(local.z, footprint.mins.z, footprint.maxs.z))
+        {
+            return None;
+        }
+    }
     // The lowest point is at most sqrt(r^2 + (b/2)^2) from the centre: a
     // surface that far is every sinkage from 0 (centre above it) to twice
     // that (below); the bounded search visits only the heightfield cells
