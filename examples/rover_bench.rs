@@ -13,7 +13,7 @@ use rapier_terramech::{
     ApplicationMode, RecordSettings, Regularization, SteppingStrategy, TerramechSettings,
 };
 use rapier3d::prelude::*;
-use terramech::{Model, Soil};
+use terramech::Model;
 use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec, Vehicle};
 use testbed::terrain::Heightmap;
 use testbed::terrain::{SoilRegion, assets_dir};
@@ -107,15 +107,10 @@ fn main() -> ExitCode {
         Ok(h) => h,
         Err(e) => return fail(PROGRAM, e),
     };
-    let mut soils = Vec::new();
-    for region in [SoilRegion::Firm, SoilRegion::Loose] {
-        let path = assets_dir().join(region.asset_path());
-        match Soil::load(&path).map(|s| s.wong_reece) {
-            Ok(Some(soil)) => soils.push(Model::WongReece(soil)),
-            Ok(None) => return fail(PROGRAM, format!("{}: no Wong-Reece soil", path.display())),
-            Err(e) => return fail(PROGRAM, e),
-        }
-    }
+    let soils = match SoilRegion::ALL.map(SoilRegion::model) {
+        [Ok(firm), Ok(loose)] => [firm, loose],
+        [Err(e), _] | [_, Err(e)] => return fail(PROGRAM, e),
+    };
     let stepping = match args.stepping {
         SteppingArg::Default => SteppingStrategy::default(),
         SteppingArg::SplitSteps => SteppingStrategy::SplitSteps { steps: 4 },

@@ -13,10 +13,9 @@
 
 use rapier_terramech::{ApplicationMode, DeformationRecord, RecordSettings, Regularization};
 use rapier3d::prelude::*;
-use terramech::{Model, Soil};
 use testbed::rover::Rover;
 use testbed::terrain::Heightmap;
-use testbed::terrain::{SoilRegion, assets_dir};
+use testbed::terrain::assets_dir;
 use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
@@ -55,25 +54,11 @@ fn trajectory_hash() -> u64 {
 /// The run's hash and its records' bytes, soil by soil.
 fn trajectory(ruts: Ruts) -> (u64, Vec<Vec<u8>>) {
     let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
-    let mut world = SoilWorld::new(1.0 / 60.0, true);
-    let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
-    let plugin = world.plugin.as_mut().unwrap();
-    for (collider, region) in terrain
-        .into_iter()
-        .zip([SoilRegion::Firm, SoilRegion::Loose])
-    {
-        let soil = Soil::load(assets_dir().join(region.asset_path())).unwrap();
-        plugin
-            .soils
-            .insert(collider, Model::WongReece(soil.wong_reece.unwrap()));
-        if ruts != Ruts::Off {
-            let settings = RecordSettings {
-                budget_bytes: Some(24 * rapier_terramech::record::TILE_BYTES),
-                ..RecordSettings::default()
-            };
-            plugin.soils.keep_record(collider, settings).unwrap();
-        }
-    }
+    let record = (ruts != Ruts::Off).then_some(RecordSettings {
+        budget_bytes: Some(24 * rapier_terramech::record::TILE_BYTES),
+        ..RecordSettings::default()
+    });
+    let (mut world, terrain) = SoilWorld::on_demo_terrain(&heightmap, record).unwrap();
     // One rover on firm ground, one on the sand, one across the border.
     let rovers: Vec<Rover> = [(-60.0, 15.0), (-60.0, -15.0), (-40.0, 0.0)]
         .into_iter()

@@ -145,32 +145,15 @@ fn an_elastic_soil_keeps_no_rut() {
 fn the_rovers_rear_wheels_in_the_front_ruts_meet_less_compaction() {
     use rapier_terramech::{ApplicationMode, ReactionComponent, RecordSettings, Regularization};
     use rapier3d::prelude::*;
-    use terramech::Soil;
     use testbed::rover::Rover;
-    use testbed::terrain::{Heightmap, SoilRegion, assets_dir};
+    use testbed::terrain::{Heightmap, assets_dir};
     use testbed::world::SoilWorld;
 
     const TORQUE: f32 = 120.0;
     let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
     let compaction = |ruts: bool| {
-        let mut world = SoilWorld::new(1.0 / 60.0, true);
-        let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
-        let plugin = world.plugin.as_mut().unwrap();
-        for (collider, region) in terrain
-            .into_iter()
-            .zip([SoilRegion::Firm, SoilRegion::Loose])
-        {
-            let soil = Soil::load(assets_dir().join(region.asset_path())).unwrap();
-            plugin
-                .soils
-                .insert(collider, Model::WongReece(soil.wong_reece.unwrap()));
-            if ruts {
-                plugin
-                    .soils
-                    .keep_record(collider, RecordSettings::default())
-                    .unwrap();
-            }
-        }
+        let record = ruts.then_some(RecordSettings::default());
+        let (mut world, _) = SoilWorld::on_demo_terrain(&heightmap, record).unwrap();
         let (x, y) = (-60.0, -15.0);
         let ground = heightmap.height_at_z_up(x, y) + 0.05;
         let rover = Rover::spawn_in(

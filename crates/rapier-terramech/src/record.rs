@@ -241,8 +241,13 @@ impl DeformationRecord {
 
     /// The tile and the cell within it of local (`x`, `z`).
     fn locate(&self, x: f32, z: f32) -> ([i32; 2], usize) {
+        self.locate_cell(self.cell_of([x, z]))
+    }
+
+    /// The cell of (`x`, `z`) on the record's plane.
+    fn cell_of(&self, [x, z]: [f32; 2]) -> [i32; 2] {
         let cell = |v: f32| (v / self.settings.cell_size).floor() as i32;
-        self.locate_cell([cell(x), cell(z)])
+        [cell(x), cell(z)]
     }
 
     fn locate_cell(&self, cell: [i32; 2]) -> ([i32; 2], usize) {
@@ -291,16 +296,13 @@ impl DeformationRecord {
             });
             let (mut lo, mut hi) = ([i32::MAX; 2], [i32::MIN; 2]);
             for (x, z) in corners {
-                for (k, v) in [x, z].into_iter().enumerate() {
-                    let cell = (v / c).floor() as i32;
-                    lo[k] = lo[k].min(cell);
-                    hi[k] = hi[k].max(cell);
+                let cell = self.cell_of([x, z]);
+                for k in 0..2 {
+                    lo[k] = lo[k].min(cell[k]);
+                    hi[k] = hi[k].max(cell[k]);
                 }
             }
-            let centre_cell = [
-                (press.point[0] / c).floor() as i32,
-                (press.point[1] / c).floor() as i32,
-            ];
+            let centre_cell = self.cell_of(press.point);
             for i in lo[0]..=hi[0] {
                 for k in lo[1]..=hi[1] {
                     let (dx, dz) = (

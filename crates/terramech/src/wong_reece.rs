@@ -158,8 +158,25 @@ impl UnloadingLaw {
         if sinkage.is_nan() || sinkage <= rut_depth {
             return rut_depth;
         }
-        let sigma = self.modulus * sinkage.powf(self.exponent);
-        (sinkage - sigma / self.unloading_modulus).clamp(rut_depth, sinkage)
+        (sinkage - self.virgin_pressure(sinkage) / self.unloading_modulus).clamp(rut_depth, sinkage)
+    }
+
+    /// The virgin curve's pressure k(b) z^n \[Pa\] at `sinkage` \[m\].
+    pub fn virgin_pressure(&self, sinkage: f64) -> f64 {
+        self.modulus * sinkage.powf(self.exponent)
+    }
+
+    /// The elastic part zeta* = z_max - z_p \[m\] of the sinkage z_max
+    /// that left `rut_depth` z_p: where the reloading line K_u zeta meets
+    /// the virgin curve k (zeta + z_p)^n. By fixed point from
+    /// k z_p^n / K_u, a contraction by k n z^(n-1) / K_u, far below 1 for
+    /// an unloading line stiffer than the curve.
+    pub fn reloading_span(&self, rut_depth: f64) -> f64 {
+        let mut zeta = self.virgin_pressure(rut_depth) / self.unloading_modulus;
+        for _ in 0..4 {
+            zeta = self.virgin_pressure(zeta + rut_depth) / self.unloading_modulus;
+        }
+        zeta
     }
 }
 
@@ -630,11 +647,10 @@ struct Integrand<'a, L> {
     rolling: f64,
     /// 1 - (v / r omega) cos(theta_f).
     unrolled_cos_f: f64,
-    modulus: f64,
-    n: f64,
-    /// The rut's depth z_p \[m\], > 0 in a rut (else 0), and K_u \[Pa/m\].
+    /// The virgin curve k(b) zeta^n at the slip and the unloading modulus.
+    unloading: UnloadingLaw,
+    /// The rut's depth z_p \[m\], > 0 in a rut (else 0).
     rut_depth: f64,
-    unloading_modulus: f64,
     side: Option<SideTerms>,
     lanes: std::marker::PhantomData<L>,
 }
@@ -649,7 +665,6 @@ impl<'a, L: Lanes> Integrand<'a, L> {
         rut_depth: f64,
     ) -> Self {
         let (sin_f, cos_f) = angles.theta_f.sin_cos();
-        let n = soil.sinkage_exponent(slip);
         let rolling = travel_ratio(slip);
         // (1 - rho) + rho vers(theta_f): 1 - rho is the slip itself for a
         // driven wheel, where rho cos(theta_f) is nearly 1.
@@ -663,10 +678,8 @@ impl<'a, L: Lanes> Integrand<'a, L> {
             cos_f,
             rolling,
             unrolled_cos_f: (1.0 - rolling) + rolling * vers_f,
-            modulus: soil.params().pressure.modulus(wheel.width(), n),
-            n,
+            unloading: soil.unloading_law(wheel, slip),
             rut_depth: if rut_depth > 0.0 { rut_depth } else { 0.0 },
-            unloading_modulus: soil.unloading_modulus(),
             side: side.map(|side| SideTerms::new(soil, wheel.shearing_radius(), slip, side)),
             lanes: std::marker::PhantomData,
         }
@@ -682,21 +695,14 @@ impl<'a, L: Lanes> Integrand<'a, L> {
 
     /// Where a rut's reloading line meets the virgin curve on the arc, in
     /// front of theta_m and its image behind it: the normal stress kinks
-    /// there, so the quadrature cuts the arc at both. The line
-    /// K_u zeta meets k (zeta + z_p)^n at zeta* = z_max - z_p, the elastic
-    /// part of the sinkage z_max the soil was loaded to, found by fixed
-    /// point from k z_p^n / K_u (a contraction by k n z^(n-1) / K_u, far
-    /// below 1 for an unloading line stiffer than the curve). None off a
-    /// rut or when the arc stays on one side of the kink.
+    /// there, so the quadrature cuts the arc at both, zeta*
+    /// ([`UnloadingLaw::reloading_span`]) below the rut's floor. None off
+    /// a rut or when the arc stays on one side of the kink.
     fn reloading_kinks(&self) -> [Option<f64>; 2] {
         if self.rut_depth <= 0.0 {
             return [None; 2];
         }
-        let virgin = |zeta: f64| self.modulus * (zeta + self.rut_depth).powf(self.n);
-        let mut zeta = virgin(0.0) / self.unloading_modulus;
-        for _ in 0..4 {
-            zeta = virgin(zeta) / self.unloading_modulus;
-        }
+        let zeta = self.unloading.reloading_span(self.rut_depth);
         let ContactAngles {
             theta_f,
             theta_m,
@@ -721,12 +727,17 @@ impl<'a, L: Lanes> Integrand<'a, L> {
     #[inline(always)]
     fn sigma(&self, equivalent: ArcTrig<L>) -> L {
         let zeta = self.rim_sinkage(&equivalent);
+        let UnloadingLaw {
+            modulus,
+            exponent,
+            unloading_modulus,
+        } = self.unloading;
         if self.rut_depth > 0.0 {
             let virgin =
-                WongReeceSoil::pressure(self.modulus, self.n, zeta + L::splat(self.rut_depth));
-            virgin.min(L::splat(self.unloading_modulus) * zeta.max(L::ZERO))
+                WongReeceSoil::pressure(modulus, exponent, zeta + L::splat(self.rut_depth));
+            virgin.min(L::splat(unloading_modulus) * zeta.max(L::ZERO))
         } else {
-            WongReeceSoil::pressure(self.modulus, self.n, zeta)
+            WongReeceSoil::pressure(modulus, exponent, zeta)
         }
     }
 

@@ -24,6 +24,19 @@ pub enum SoilRegion {
 }
 
 impl SoilRegion {
+    /// Both, in the order of [`Heightmap::region_rows`].
+    pub const ALL: [SoilRegion; 2] = [SoilRegion::Firm, SoilRegion::Loose];
+
+    /// The Wong-Reece model of the region's soil file.
+    pub fn model(self) -> Result<terramech::Model, String> {
+        let path = assets_dir().join(self.asset_path());
+        match terramech::Soil::load(&path).map(|s| s.wong_reece) {
+            Ok(Some(soil)) => Ok(terramech::Model::WongReece(soil)),
+            Ok(None) => Err(format!("{}: no Wong-Reece soil", path.display())),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
     /// The soil file under `assets/`.
     pub fn asset_path(self) -> &'static str {
         match self {

@@ -1,8 +1,10 @@
 //! A Rapier world with the soil plugin, for the examples and tests.
 
-use rapier_terramech::Terramech;
+use rapier_terramech::{RecordSettings, Terramech};
 use rapier3d::prelude::*;
 use terramech::Model;
+
+use crate::terrain::{Heightmap, SoilRegion};
 
 /// Rapier's `PhysicsWorld` and the plugin, stepped together.
 pub struct SoilWorld {
@@ -39,6 +41,29 @@ impl SoilWorld {
             plugin.soils.insert(ground, model);
         }
         (world, ground)
+    }
+
+    /// A world stepped at 1/60 s on the demo's terrain in a z-up world
+    /// ([`Heightmap::insert_z_up`]), each region soil of its file's
+    /// Wong-Reece model, keeping a record of `record`'s settings if given.
+    /// Returns the regions' colliders, firm then loose.
+    pub fn on_demo_terrain(
+        heightmap: &Heightmap,
+        record: Option<RecordSettings>,
+    ) -> Result<(Self, [ColliderHandle; 2]), String> {
+        let mut world = Self::new(1.0 / 60.0, true);
+        let terrain = heightmap.insert_z_up(&mut world.physics.colliders);
+        let plugin = world.plugin.as_mut().expect("the world has the plugin");
+        for (collider, region) in terrain.into_iter().zip(SoilRegion::ALL) {
+            plugin.soils.insert(collider, region.model()?);
+            if let Some(settings) = record {
+                plugin
+                    .soils
+                    .keep_record(collider, settings)
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        Ok((world, terrain))
     }
 
     /// One step of `integration_parameters.dt`.

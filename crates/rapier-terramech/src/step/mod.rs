@@ -480,6 +480,18 @@ struct WheelWorld<'a> {
     presses: &'a mut Vec<(ColliderHandle, crate::record::Press)>,
 }
 
+/// A wheel off the soil this step: its joints off, what it carries on.
+fn leave_soil(
+    wheel: &mut Wheel,
+    impulse_joints: &mut ImpulseJointSet,
+    memory: StepMemory,
+    telemetry: WheelTelemetry,
+) {
+    joints::disable(wheel, impulse_joints);
+    wheel.memory = memory;
+    wheel.telemetry = telemetry;
+}
+
 /// The stages for one awake wheel.
 fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorld<'_>) {
     let WheelWorld {
@@ -502,32 +514,24 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     let contact = query::query(wheel, bodies, colliders, narrow_phase, context.soils);
     let found = contact.and_then(|c| Some((c, state::read(&c, bodies)?)));
     let Some((contact, kinematics)) = found else {
-        joints::disable(wheel, impulse_joints);
-        wheel.memory = lost;
-        wheel.telemetry = WheelTelemetry::default();
+        leave_soil(wheel, impulse_joints, lost, WheelTelemetry::default());
         return;
     };
     let settings = &context.settings;
-    let half_width = 0.5 * wheel.geometry.width() as f32;
     let travel = rut::travel_sign(
         kinematics.u_forward,
         settings.slip_speed_floor,
         memory.travel,
     );
-    let record = context.soils.record(contact.frame.soil);
-    let rut = record
-        .zip(colliders.get(contact.frame.soil))
-        .and_then(|(record, collider)| {
-            rut::sample(
-                record,
-                &query::collider_pose_ws(collider, bodies),
-                &contact.frame,
-                travel,
-                wheel.radius(),
-                half_width,
-                contact.frame.sinkage,
-            )
-        });
+    let shape = query::WheelShape::of(wheel);
+    let rut = rut::read(
+        context.soils,
+        colliders,
+        bodies,
+        &contact.frame,
+        travel,
+        shape,
+    );
     let rut_depth = rut.map_or(0.0, |r| r.depth);
     // The soil's surface is the rut's floor: sinkage and what the soil
     // yielded to are the law's from there, remembered from the collider's
@@ -535,9 +539,8 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     // remembers.
     let sinkage = contact.frame.sinkage - rut_depth;
     if sinkage <= 0.0 {
-        joints::disable(wheel, impulse_joints);
-        wheel.memory = StepMemory { travel, ..lost };
-        wheel.telemetry = WheelTelemetry::default();
+        let memory = StepMemory { travel, ..lost };
+        leave_soil(wheel, impulse_joints, memory, WheelTelemetry::default());
         return;
     }
     // The normal rows' bounds follow what carried the wheel and how fast
@@ -567,12 +570,11 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         gravity: context.gravity,
     };
     let Some(evaluation) = evaluate::evaluate(&inputs, None) else {
-        joints::disable(wheel, impulse_joints);
-        wheel.memory = lost;
-        wheel.telemetry = WheelTelemetry {
+        let telemetry = WheelTelemetry {
             clamped: true,
             ..WheelTelemetry::default()
         };
+        leave_soil(wheel, impulse_joints, lost, telemetry);
         return;
     };
     let rows = rows::rows(
@@ -594,19 +596,15 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         travel,
     };
     wheel.rows = rows.rows;
-    if let (Some(rut), Some(record)) = (rut, record) {
-        let depth = contact.model.plastic_sinkage(
-            &wheel.geometry,
-            f64::from(contact.frame.sinkage),
-            evaluation.slip.ratio,
-            0.0,
-        ) as f32;
+    let law = rut.zip(
+        contact
+            .model
+            .unloading_law(&wheel.geometry, evaluation.slip.ratio),
+    );
+    if let Some((rut, law)) = law {
         let travelled = kinematics.u_forward * context.dt;
-        let cell = record.settings().cell_size;
-        presses.push((
-            contact.frame.soil,
-            rut.press(half_width, depth, travelled, cell),
-        ));
+        let press = rut.press(&law, contact.frame.sinkage, travelled, shape.half_width);
+        presses.push((contact.frame.soil, press));
     }
     let pair = ForcePair {
         wheel_body: contact.body,

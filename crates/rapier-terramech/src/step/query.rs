@@ -52,11 +52,7 @@ pub(crate) fn query(
     if !centre_ws.is_finite() || !axle_ws.is_finite() {
         return None;
     }
-    let radius = wheel.radius();
-    let shape = WheelShape {
-        radius,
-        half_width: 0.5 * wheel.geometry.width() as f32,
-    };
+    let shape = WheelShape::of(wheel);
     let mut best: Option<(ContactFrame, Model)> = None;
     let frame_with = |other: ColliderHandle| {
         let soil_collider = colliders.get(other)?;
@@ -156,6 +152,14 @@ pub(crate) struct WheelShape {
 }
 
 impl WheelShape {
+    /// The tread of a body wheel.
+    pub(crate) fn of(wheel: &Wheel) -> Self {
+        Self {
+            radius: wheel.radius(),
+            half_width: 0.5 * wheel.geometry.width() as f32,
+        }
+    }
+
     /// The farthest any point of the tread is from the centre \[m\].
     pub(crate) fn reach(&self) -> f32 {
         self.radius.hypot(self.half_width)

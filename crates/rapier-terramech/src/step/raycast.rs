@@ -123,7 +123,6 @@ struct TouchRut {
     law: terramech::UnloadingLaw,
     /// How far the hub moves along the heading in the step \[m\].
     travelled: f32,
-    cell_size: f32,
 }
 
 /// The normal row: the suspension and the soil under it against the
@@ -867,27 +866,21 @@ fn suspend(
     wheel.travel = rut::travel_sign(u_centre, floor, wheel.travel);
     // On a soil that remembers, the surface is the rut's floor and the
     // wheel's sinkage is remembered from the collider's surface.
-    let record = ground.model.and(context.soils.record(frame.soil));
-    let rut = record
-        .zip(queries.colliders.get(frame.soil))
-        .and_then(|(record, collider)| {
-            let sample = rut::sample(
-                record,
-                &query::collider_pose_ws(collider, queries.bodies),
-                &frame,
-                wheel.travel,
-                r,
-                shape.half_width,
-                frame.sinkage,
-            )?;
-            let law = ground.model?.unloading_law(&wheel.geometry, 0.0)?;
-            Some(TouchRut {
-                sample,
-                law,
-                travelled: u_centre * h,
-                cell_size: record.settings().cell_size,
-            })
-        });
+    let rut = ground.model.and_then(|model| {
+        let sample = rut::read(
+            context.soils,
+            queries.colliders,
+            queries.bodies,
+            &frame,
+            wheel.travel,
+            shape,
+        )?;
+        Some(TouchRut {
+            sample,
+            law: model.unloading_law(&wheel.geometry, 0.0)?,
+            travelled: u_centre * h,
+        })
+    });
     let rut_depth = rut.map_or(0.0, |t| t.sample.depth);
     let l_query = (ground.centre_ws - top_ws).dot(direction_ws);
     let l_touch = l_query - (frame.sinkage - rut_depth) / cos;
@@ -1242,12 +1235,11 @@ fn finish(
     let total_sinkage = sinkage + rut_depth;
     wheel.sinkage = soil.then_some(total_sinkage);
     if let Some(t) = rut {
-        let depth = t.law.plastic_sinkage(f64::from(total_sinkage), 0.0) as f32;
         let half_width = 0.5 * wheel.geometry.width() as f32;
-        presses.push((
-            frame.soil,
-            t.sample.press(half_width, depth, t.travelled, t.cell_size),
-        ));
+        let press = t
+            .sample
+            .press(&t.law, total_sinkage, t.travelled, half_width);
+        presses.push((frame.soil, press));
     }
     wheel.held = Some(HeldRows {
         traction,
