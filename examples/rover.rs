@@ -51,10 +51,10 @@ struct Args {
     /// Simulated time of the headless course [s], in (0, 36000].
     #[arg(long, default_value_t = 40.0, allow_negative_numbers = true)]
     seconds: f32,
-    /// Let the soils remember the rover's ruts (their deformation
-    /// records).
+    /// Soil that forgets: no deformation records, every wheel on virgin
+    /// soil everywhere (the soils remember the rover's ruts by default).
     #[arg(long)]
-    ruts: bool,
+    no_ruts: bool,
     /// Render this many frames, save a screenshot to FILE.png and exit.
     #[arg(long, value_name = "FILE.png")]
     screenshot: Option<PathBuf>,
@@ -93,7 +93,7 @@ fn main() -> ExitCode {
     };
     let setup = RoverSetup {
         vehicle: args.vehicle,
-        ruts: args.ruts,
+        ruts: !args.no_ruts,
         ..RoverSetup::default()
     };
     if args.headless {
@@ -110,24 +110,53 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scripted course: (until t [s], throttle, steer).
-const COURSE: [(f32, f32, f32); 7] = [
-    (10.0, 1.0, 0.0),  // accelerate on firm ground
-    (10.6, 0.2, -0.8), // turn right (skid steering turns at low throttle)
-    (17.0, 1.0, 0.0),  // onto the loose sand (z > 0)
-    (17.6, 0.2, 0.8),  // and back to heading +x
-    (30.0, 1.0, 0.0),  // across the sand and up the ramp
-    (34.0, 0.6, 0.8),  // turn left on the ramp
-    (f32::INFINITY, 0.8, 0.0),
+/// The scripted course: (until t \[s\], throttle, heading \[rad\] about +y,
+/// positive towards -z), each leg steered to its heading by [`script`].
+const COURSE: [(f32, f32, f32); 6] = [
+    (6.0, 1.0, 0.0),           // accelerate on firm ground
+    (13.0, 0.7, -0.7),         // onto the loose sand (z > 0)
+    (17.0, 1.0, 0.0),          // across it
+    (22.0, 0.7, 0.6),          // back onto firm ground
+    (30.0, 1.0, 0.0),          // and up the ramp
+    (f32::INFINITY, 1.0, 1.2), // turn left on the ramp, and on
 ];
 
-fn script(t: f32) -> Drive {
-    let (_, throttle, steer) = COURSE
+/// Steer per radian of heading error.
+const STEER_GAIN: f32 = 2.0;
+/// The least command the inner wheels keep in a turn: the course steers
+/// at most the throttle less this, so that they keep driving forwards
+/// rather than reversing into their own ruts.
+const INNER_THROTTLE: f32 = 0.1;
+
+/// The course's command at `t` \[s\] for a chassis heading `heading`
+/// \[rad\]: a driver holding each leg's heading, as one would on soft
+/// soil, where an open-loop turn ends wherever the ruts let it.
+fn script(t: f32, heading: f32) -> Drive {
+    let (_, throttle, target) = COURSE
         .iter()
         .copied()
         .find(|(until, _, _)| t < *until)
         .unwrap_or_default();
-    Drive { throttle, steer }
+    let error = (target - heading + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
+        - std::f32::consts::PI;
+    Drive {
+        throttle,
+        steer: {
+            let most = (throttle - INNER_THROTTLE).max(0.0);
+            (STEER_GAIN * error).clamp(-most, most)
+        },
+    }
+}
+
+/// The chassis' heading about +y \[rad\]: 0 along +x, positive towards -z.
+fn heading(app: &mut App) -> f32 {
+    let mut chassis = app
+        .world_mut()
+        .query_filtered::<&Transform, With<RoverChassis>>();
+    chassis.single(app.world()).map_or(0.0, |t| {
+        let forward = t.rotation * Vec3::X;
+        (-forward.z).atan2(forward.x)
+    })
 }
 
 fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
@@ -137,7 +166,8 @@ fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
     };
     let steps = (seconds / DT).round() as u64;
     for k in 0..steps {
-        *app.world_mut().resource_mut::<Drive>() = script(k as f32 * DT);
+        let drive = script(k as f32 * DT, heading(&mut app));
+        *app.world_mut().resource_mut::<Drive>() = drive;
         app.update();
     }
     let m = *app.world().resource::<Metrics>();

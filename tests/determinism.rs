@@ -20,9 +20,10 @@ use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
 /// run `cargo test --release --test determinism` and put the hash it
-/// prints here. Last changed when the demo's soil files got their bulk
-/// densities, so that a wheel slipping sideways meets sidewall bulldozing.
-const GOLDEN: u64 = 0x534f_acf7_0914_d66f;
+/// prints here. Last changed when a plastic soil's compaction resistance
+/// came to follow the part of its law that carries the wheel
+/// (`rows::carried`), so that a wheel rolls out of loose soil onto firmer.
+const GOLDEN: u64 = 0x21f5_7084_5abd_2664;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);

@@ -5,10 +5,13 @@
 //! drives off. Every expectation is the model's steady state, computed here
 //! (`Model::sinkage_for_load`, `Model::point`).
 
+use rapier_terramech::{ApplicationMode, RecordSettings, Regularization};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset, Support, Wheel};
 use testbed::car::{Car, CarSpec, Layout};
 use testbed::rig::{LOAD, RADIUS, Rig, wong_reece};
+use testbed::rover::{RaycastRover, RaycastTuning, Rover, RoverSpec};
+use testbed::terrain::{Heightmap, assets_dir};
 use testbed::world::SoilWorld;
 
 const DT: f32 = 1.0 / 60.0;
@@ -136,4 +139,71 @@ fn a_car_that_is_not_stuck_drives_off_lete_sand() {
 #[test]
 fn a_car_that_is_not_stuck_drives_off_sandy_loam() {
     assert_drives_off(Preset::SandyLoam);
+}
+
+/// The demo's rover, or its ray-cast twin, driven at full throttle from
+/// its loose sand, where its wheels sink 6 to 8 cm, across the seam onto
+/// the firm clay, whose surface is level with the sand's: the clay carries
+/// the wheels a few millimetres deep, so each wheel meets it as a kerb of
+/// its sand sinkage and, rolling, climbs onto it (`rows::carried`).
+/// Returns the chassis' distance into the clay half [m] and its speed
+/// [m/s] after 8 s.
+fn drive_out_of_the_sand(raycast: bool, ruts: bool) -> (f32, f32) {
+    let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
+    let record = ruts.then_some(RecordSettings::default());
+    let (mut world, _) = SoilWorld::on_demo_terrain(&heightmap, record).unwrap();
+    // Loose sand is y < 0 in the testbed's z-up frame; the heading crosses
+    // the seam at 35 degrees.
+    let (x, y) = (-60.0, -6.0);
+    let ground = heightmap.height_at_z_up(x, y) + 0.05;
+    let pose = Pose::from_parts(
+        Vector::new(x, y, ground),
+        Rotation::from_axis_angle(Vector::Z, 35f32.to_radians()),
+    );
+    let chassis = if raycast {
+        let plugin = world.plugin.as_mut().unwrap();
+        let twin = RaycastRover::spawn(
+            &RoverSpec::default(),
+            &RaycastTuning::TWIN,
+            pose,
+            &mut world.physics.bodies,
+            &mut world.physics.colliders,
+            plugin,
+        );
+        for _ in 0..(8.0 / DT) as usize {
+            twin.drive(world.plugin.as_mut().unwrap(), 1.0);
+            world.step();
+        }
+        twin.chassis
+    } else {
+        let rover = Rover::spawn_in(
+            &mut world,
+            pose,
+            ApplicationMode::Implicit,
+            Regularization::default(),
+        );
+        for _ in 0..(8.0 / DT) as usize {
+            let torques = rover.motor_torques(&world.physics.bodies, 1.0);
+            rover.drive(&mut world.physics.bodies, torques);
+            world.step();
+        }
+        rover.chassis
+    };
+    let chassis = &world.physics.bodies[chassis];
+    (chassis.translation().y, chassis.linvel().length())
+}
+
+#[test]
+fn a_rover_driven_out_of_loose_sand_climbs_onto_firm_ground() {
+    for raycast in [false, true] {
+        for ruts in [false, true] {
+            let (into_clay, speed) = drive_out_of_the_sand(raycast, ruts);
+            // At 35 degrees and about 3 m/s, 8 s carry it some 12 m
+            // across; the test asks that it crossed and kept going.
+            assert!(
+                into_clay > 4.0 && speed > 1.5,
+                "ray-cast {raycast}, ruts {ruts}: {into_clay} m into the firm half, {speed} m/s"
+            );
+        }
+    }
 }

@@ -21,21 +21,34 @@ fn heightmap() -> Heightmap {
 /// Drives the rover from (x, z) with `drive` for `seconds`; returns the
 /// metrics and the chassis transform.
 fn drive_from(x: f32, z: f32, drive: Drive, seconds: f32) -> (Metrics, Transform) {
+    drive_watching(x, z, drive, seconds, |_| {})
+}
+
+/// [`drive_from`], handing `watch` the chassis transform after every step.
+fn drive_watching(
+    x: f32,
+    z: f32,
+    drive: Drive,
+    seconds: f32,
+    mut watch: impl FnMut(&Transform),
+) -> (Metrics, Transform) {
     let setup = RoverSetup {
         start: Vec2::new(x, z),
         ..RoverSetup::default()
     };
     let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
     *app.world_mut().resource_mut::<Drive>() = drive;
+    let mut transform = Transform::default();
     for _ in 0..(seconds / DT) as usize {
         app.update();
+        let world = app.world_mut();
+        transform = *world
+            .query_filtered::<&Transform, With<RoverChassis>>()
+            .single(world)
+            .unwrap();
+        watch(&transform);
     }
-    let world = app.world_mut();
-    let transform = *world
-        .query_filtered::<&Transform, With<RoverChassis>>()
-        .single(world)
-        .unwrap();
-    (*world.resource::<Metrics>(), transform)
+    (*app.world().resource::<Metrics>(), transform)
 }
 
 const FULL: Drive = Drive {
@@ -84,17 +97,18 @@ fn climbs_the_firm_ramp_and_slows_on_the_sand_ramp() {
 
 #[test]
 fn skid_steering_turns_the_rover() {
-    let (m, end) = drive_from(
-        -60.0,
-        -15.0,
-        Drive {
-            throttle: 0.0,
-            steer: 1.0,
-        },
-        10.0,
-    );
-    let heading = end.rotation * Vec3::X;
-    let yaw = heading.z.atan2(heading.x);
+    let steer = Drive {
+        throttle: 0.0,
+        steer: 1.0,
+    };
+    // The yaw summed step by step, so that a turn past half a revolution
+    // still counts.
+    let (mut yaw, mut last) = (0.0f32, Vec3::X);
+    let (m, _) = drive_watching(-60.0, -15.0, steer, 10.0, |transform| {
+        let heading = transform.rotation * Vec3::X;
+        yaw += (last.x * heading.z - last.z * heading.x).atan2(last.dot(heading));
+        last = heading;
+    });
     println!("{m:?} yaw {yaw}");
     // Steering left turns the heading from +x towards -z.
     assert!(yaw < -0.3, "yaw {yaw} rad");
@@ -104,7 +118,8 @@ fn skid_steering_turns_the_rover() {
 /// Driven straight from the firm ground onto the loose sand at throttle
 /// 0.6, the rover keeps going, and each wheel's sinkage on the sand is
 /// within 10% of the steady state's at its load and slip (the sand's
-/// Wong-Reece model, `Model::sinkage_for_load`).
+/// Wong-Reece model, `Model::sinkage_for_load`), on soil without records,
+/// where the rear wheels meet virgin soil as the steady state does.
 #[test]
 fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
     use bevy_terramech::SoilWheelTelemetry;
@@ -112,6 +127,7 @@ fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
     let setup = RoverSetup {
         start: Vec2::new(-40.0, -6.0),
         heading: -std::f32::consts::FRAC_PI_2,
+        ruts: false,
         ..RoverSetup::default()
     };
     let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");

@@ -32,8 +32,8 @@ fn headless_course_prints_its_json_line() {
             ],
             &["finite", "upright"],
         );
-        // The soils keep no record unless asked to.
-        assert_eq!(json["rut_area_m2"], 0.0, "{vehicle}");
+        // The soils remember the tracks by default.
+        assert!(json["rut_area_m2"].as_f64().unwrap() > 0.0, "{vehicle}");
         // Exit 0 means a finite run that stayed upright.
         assert_eq!(json["finite"], true, "{vehicle}");
         assert_eq!(json["upright"], true, "{vehicle}");
@@ -79,14 +79,19 @@ fn bad_flags_exit_2() {
     );
 }
 
-/// With `--ruts`, the soils keep the rover's tracks: the record's deepest
-/// rut holds most of the deepest sinkage (the soil's rebound is a few
-/// percent; the record also keeps the rover's settling before the course,
-/// which the sinkage does not count), and the tracks cover at least half
-/// the four wheels' width along the distance driven.
+/// The soils keep the rover's tracks: the record's deepest rut holds most
+/// of the deepest sinkage (the soil's rebound is a few percent; the record
+/// also keeps the rover's settling before the course, which the sinkage
+/// does not count), and the tracks cover at least half the four wheels'
+/// width along the distance driven. With `--no-ruts` they keep none.
 #[test]
-fn with_ruts_the_json_line_reports_the_tracks() {
-    let out = run(&["--headless", "--seconds", "8", "--ruts"]);
+fn the_json_line_reports_the_tracks() {
+    let out = run(&["--headless", "--seconds", "8", "--no-ruts"]);
+    assert!(out.status.success());
+    let json = common::last_json_line(&out);
+    assert_eq!(json["rut_area_m2"], 0.0, "{json:?}");
+    assert_eq!(json["max_rut_depth_m"], 0.0, "{json:?}");
+    let out = run(&["--headless", "--seconds", "8"]);
     assert!(
         out.status.success(),
         "{}",

@@ -246,7 +246,13 @@ impl DeformationRecord {
 
     /// The cell of (`x`, `z`) on the record's plane.
     fn cell_of(&self, [x, z]: [f32; 2]) -> [i32; 2] {
-        let cell = |v: f32| (v / self.settings.cell_size).floor() as i32;
+        let cell = |v: f32| {
+            // floor without libm's call (no SSE4.1 round in the baseline
+            // target); exact for |v| / cell_size below 2^23.
+            let c = v / self.settings.cell_size;
+            let i = c as i32;
+            if (i as f32) > c { i - 1 } else { i }
+        };
         [cell(x), cell(z)]
     }
 
@@ -260,11 +266,22 @@ impl DeformationRecord {
     /// The mean rut depth \[m\] across a wheel's width at local `point`,
     /// the wheel's axle along `across` (local (x, z), unit).
     pub(crate) fn depth_across(&self, point: [f32; 2], across: [f32; 2], half_width: f32) -> f32 {
-        let at = |t: f32| {
-            self.depth_at(
+        // The three cells are mostly in one tile: one lookup.
+        let mut last: Option<([i32; 2], Option<&Tile>)> = None;
+        let mut at = |t: f32| {
+            let (key, within) = self.locate(
                 point[0] + across[0] * t * half_width,
                 point[1] + across[1] * t * half_width,
-            )
+            );
+            let tile = match last {
+                Some((k, tile)) if k == key => tile,
+                _ => {
+                    let tile = self.tiles.get(&key);
+                    last = Some((key, tile));
+                    tile
+                }
+            };
+            tile.map_or(0.0, |t| t.depth[within])
         };
         (at(-0.5) + at(0.0) + at(0.5)) / 3.0
     }
@@ -303,17 +320,50 @@ impl DeformationRecord {
                 }
             }
             let centre_cell = self.cell_of(press.point);
-            for i in lo[0]..=hi[0] {
-                for k in lo[1]..=hi[1] {
-                    let (dx, dz) = (
-                        (i as f32 + 0.5) * c - press.point[0],
-                        (k as f32 + 0.5) * c - press.point[1],
-                    );
-                    let along = dx * hx + dz * hz;
-                    let side = dx * across_x + dz * across_z;
-                    let inside = (-back..=0.0).contains(&along) && side.abs() <= w;
-                    if inside || [i, k] == centre_cell {
-                        changed |= self.press_cell([i, k], press.depth, next);
+            let (clock, tiles, n) = (self.clock, &mut self.tiles, TILE_CELLS as i32);
+            let pressed = |i: i32, k: i32| {
+                let (dx, dz) = (
+                    (i as f32 + 0.5) * c - press.point[0],
+                    (k as f32 + 0.5) * c - press.point[1],
+                );
+                let along = dx * hx + dz * hz;
+                let side = dx * across_x + dz * across_z;
+                ((-back..=0.0).contains(&along) && side.abs() <= w) || [i, k] == centre_cell
+            };
+            // Tile by tile, so that a press looks each of its few tiles up
+            // once rather than once per cell.
+            for tx in lo[0].div_euclid(n)..=hi[0].div_euclid(n) {
+                for tz in lo[1].div_euclid(n)..=hi[1].div_euclid(n) {
+                    let mut cells = [0u64; TILE_AREA / 64];
+                    for i in lo[0].max(tx * n)..=hi[0].min(tx * n + n - 1) {
+                        for k in lo[1].max(tz * n)..=hi[1].min(tz * n + n - 1) {
+                            if pressed(i, k) {
+                                let within =
+                                    (i - tx * n) as usize * TILE_CELLS + (k - tz * n) as usize;
+                                cells[within / 64] |= 1 << (within % 64);
+                            }
+                        }
+                    }
+                    if cells == [0; TILE_AREA / 64] {
+                        continue;
+                    }
+                    let tile = tiles.entry([tx, tz]).or_insert_with(|| Tile {
+                        depth: [0.0; TILE_AREA],
+                        pressed: clock,
+                        changed: next,
+                    });
+                    tile.pressed = clock;
+                    for (word, &bits) in cells.iter().enumerate() {
+                        let mut bits = bits;
+                        while bits != 0 {
+                            let within = word * 64 + bits.trailing_zeros() as usize;
+                            bits &= bits - 1;
+                            if press.depth > tile.depth[within] {
+                                tile.depth[within] = press.depth;
+                                tile.changed = next;
+                                changed = true;
+                            }
+                        }
                     }
                 }
             }
@@ -322,25 +372,6 @@ impl DeformationRecord {
             self.version = next;
         }
         self.keep_budget();
-    }
-
-    /// Deepens one cell to `depth` if it is shallower; true if it was.
-    fn press_cell(&mut self, cell: [i32; 2], depth: f32, version: u64) -> bool {
-        let (key, within) = self.locate_cell(cell);
-        let clock = self.clock;
-        let tile = self.tiles.entry(key).or_insert_with(|| Tile {
-            depth: [0.0; TILE_AREA],
-            pressed: clock,
-            changed: version,
-        });
-        tile.pressed = clock;
-        if depth > tile.depth[within] {
-            tile.depth[within] = depth;
-            tile.changed = version;
-            true
-        } else {
-            false
-        }
     }
 
     /// Drops the least recently pressed tiles until the record takes at

@@ -194,8 +194,10 @@ impl RaycastWheelBuilder {
     /// [`terramech::ContactTable`] (the default), which the plugin keeps one
     /// of per soil and wheel size met, within
     /// [`terramech::ContactTable::TOLERANCE`] of the quadrature at a
-    /// fraction of its cost, or integrates the law every step, as body
-    /// wheels do. Cone-index soils are closed-form and need no table.
+    /// fraction of its cost (in a rut, within
+    /// [`terramech::ContactTable::RUT_TOLERANCE`]), or integrates the law
+    /// every step, as body wheels do. Cone-index soils are closed-form and
+    /// need no table.
     pub fn tabulated(mut self, tabulated: bool) -> Self {
         self.tabulated = tabulated;
         self

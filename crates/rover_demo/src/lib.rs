@@ -167,8 +167,7 @@ pub struct RoverSetup {
     /// The wheels.
     pub vehicle: Vehicle,
     /// Whether the soils remember the ruts the rover leaves
-    /// ([`RUT_RECORD`]); off by default while the four-wheel rover gets
-    /// stuck on the sand with them (issue 26).
+    /// ([`RUT_RECORD`]; default true).
     pub ruts: bool,
 }
 
@@ -188,7 +187,7 @@ impl Default for RoverSetup {
             model: ModelKind::WongReece,
             mode: ApplicationMode::Implicit,
             vehicle: Vehicle::BodyWheels,
-            ruts: false,
+            ruts: true,
         }
     }
 }

@@ -15,6 +15,17 @@
 //! into storage reserved zeroed at construction: the operating system
 //! commits only the pages of the states the wheels visit, and a filling
 //! table allocates nothing.
+//!
+//! In a rut ([`WongReeceSoil::resultants_in_rut`]) the law has a fourth
+//! argument, the rut's depth z_p. The table keeps a layer of nodes at
+//! each of 17 depths along sqrt(z_p / (r / 2)), the first a rut of
+//! vanishing depth (whose reloading line already caps the stress near the
+//! floor, so that it is not virgin soil's layer), and interpolates
+//! linearly between the two about a state's. A layer is reserved the
+//! first time a wheel reads a rut near its depth. Its slip and slip angle
+//! cells are twice virgin soil's: the errors are the sinkage axis' (the
+//! same to two digits at either width), and the states a fleet visits in
+//! ruts, spread over four axes, then fill a quarter of the nodes.
 
 use wide::f32x8;
 
@@ -23,26 +34,60 @@ use crate::soil::WongReeceSoil;
 use crate::wheel::Wheel;
 use crate::wong_reece::{ContactAngles, SideSlip, WongReeceResultants};
 
-/// Cells along sqrt(z / r), sign(i) sqrt(|i|) and sqrt(beta / beta_max).
-const CELLS: [usize; 3] = [96, 96, 48];
+/// The grid of one layer of nodes: cells along sqrt(z / r),
+/// sign(i) sqrt(|i|) and sqrt(beta / beta_max).
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    cells: [usize; 3],
+}
+
+/// Virgin soil's grid.
+const VIRGIN: Grid = Grid {
+    cells: [96, 96, 48],
+};
+/// A rut depth's ([`crate::table`]): its sinkage nodes are virgin soil's,
+/// as the contact arc's angles are the same functions of the sinkage
+/// below the floor.
+const IN_RUT: Grid = Grid {
+    cells: [VIRGIN.cells[0], VIRGIN.cells[1] / 2, VIRGIN.cells[2] / 2],
+};
+/// Cells along sqrt(z_p / (RUT_SPAN r)), the rut's depth.
+const RUT_CELLS: usize = 16;
+/// The deepest rut tabulated, as a fraction of the radius: a wheel in a
+/// deeper one integrates the law.
+const RUT_SPAN: f64 = 0.5;
 /// Resultants per node (seven, and one lane of padding).
 const FIELDS: usize = 8;
-/// Nodes along each axis.
-const NODES: [usize; 3] = [CELLS[0] + 1, CELLS[1] + 1, CELLS[2] + 1];
 /// The nodes are stored in tiles of 4 x 4 x 4, so that a cell's corners
 /// are a few cache lines apart rather than a sinkage layer (150 KiB).
 const TILE: usize = 4;
-const TILES: [usize; 3] = [
-    NODES[0].div_ceil(TILE),
-    NODES[1].div_ceil(TILE),
-    NODES[2].div_ceil(TILE),
-];
 const TILE_NODES: usize = TILE * TILE * TILE;
 
-/// Where node `k` is stored.
-fn slot(k: [usize; 3]) -> usize {
-    let (t, l) = (k.map(|c| c / TILE), k.map(|c| c % TILE));
-    ((t[0] * TILES[1] + t[1]) * TILES[2] + t[2]) * TILE_NODES + (l[0] * TILE + l[1]) * TILE + l[2]
+impl Grid {
+    /// Tiles along each axis.
+    const fn tiles(self) -> [usize; 3] {
+        let c = self.cells;
+        [
+            (c[0] + 1).div_ceil(TILE),
+            (c[1] + 1).div_ceil(TILE),
+            (c[2] + 1).div_ceil(TILE),
+        ]
+    }
+
+    /// The nodes its tiles hold.
+    const fn nodes(self) -> usize {
+        let t = self.tiles();
+        t[0] * t[1] * t[2] * TILE_NODES
+    }
+
+    /// Where node `k` is stored.
+    fn slot(self, k: [usize; 3]) -> usize {
+        let tiles = self.tiles();
+        let (t, l) = (k.map(|c| c / TILE), k.map(|c| c % TILE));
+        ((t[0] * tiles[1] + t[1]) * tiles[2] + t[2]) * TILE_NODES
+            + (l[0] * TILE + l[1]) * TILE
+            + l[2]
+    }
 }
 
 /// The largest slip angle tabulated, atan([`SideSlip::TAN_MAX`]) \[rad\].
@@ -60,10 +105,14 @@ fn beta_max() -> f64 {
 /// every Wong-Reece preset, Earth and Moon gravity). A wheel that needs
 /// the quadrature's 1e-4 integrates the law instead.
 ///
-/// Memory: 32 B per node, computed on first use (one integration); the
-/// 461 041 nodes take 16 MiB in their tiles, reserved as
-/// untouched zero pages of which a wheel commits those around the states
-/// it visits.
+/// In a rut up to half the radius deep the table gives
+/// [`WongReeceSoil::resultants_in_rut`] within [`Self::RUT_TOLERANCE`];
+/// in a deeper one [`Self::contact`] integrates the law.
+///
+/// Memory: 32 B per node, computed on first use (one integration); virgin
+/// soil's 461 041 nodes take 16 MiB in their tiles, and each of the 17 rut
+/// depths' 145 600 nodes 4.7 MB, reserved as untouched zero pages of which
+/// a wheel commits those around the states it visits.
 ///
 /// ```
 /// use terramech::{ContactTable, Preset, SideSlip, Wheel};
@@ -82,11 +131,54 @@ fn beta_max() -> f64 {
 pub struct ContactTable {
     soil: WongReeceSoil,
     wheel: Wheel,
+    /// Virgin soil's nodes, then each rut depth node's
+    /// ([`ContactTable::rut_depth_at`]), reserved when first read.
+    layers: Box<[Layer]>,
+    /// What depends on the sinkage alone, at each sinkage node: in a rut
+    /// too, whose sinkage is the floor's.
+    arcs: Box<[ContactArc]>,
+}
+
+/// The nodes of one rut depth.
+#[derive(Default)]
+struct Layer {
+    grid: Option<Grid>,
     /// The nodes in their tiles ([`slot`]), [`FIELDS`] values each.
     nodes: Vec<f32>,
     filled: Vec<bool>,
-    /// What depends on the sinkage alone, at each sinkage node.
-    arcs: Box<[ContactArc]>,
+}
+
+impl Layer {
+    /// Zeros from the allocator's zeroed pages, committed as the nodes are
+    /// filled.
+    fn reserve(&mut self, grid: Grid) {
+        if self.grid.is_none() {
+            self.grid = Some(grid);
+            self.nodes = vec![0.0; grid.nodes() * FIELDS];
+            self.filled = vec![false; grid.nodes()];
+        }
+    }
+
+    fn memory_bytes(&self) -> usize {
+        let filled = self.filled.iter().filter(|&&f| f).count();
+        filled * FIELDS * std::mem::size_of::<f32>() + self.filled.len()
+    }
+}
+
+/// A clone copies the filled nodes only: the rest stays uncommitted.
+impl Clone for Layer {
+    fn clone(&self) -> Self {
+        let mut nodes = vec![0.0; self.nodes.len()];
+        for (index, _) in self.filled.iter().enumerate().filter(|(_, f)| **f) {
+            let range = index * FIELDS..(index + 1) * FIELDS;
+            nodes[range.clone()].copy_from_slice(&self.nodes[range]);
+        }
+        Self {
+            grid: self.grid,
+            nodes,
+            filled: self.filled.clone(),
+        }
+    }
 }
 
 /// The contact arc at a sinkage: its entry and exit angles \[rad\] and
@@ -127,19 +219,12 @@ impl std::fmt::Debug for ContactTable {
     }
 }
 
-/// A clone copies the filled nodes only: the rest stays uncommitted.
 impl Clone for ContactTable {
     fn clone(&self) -> Self {
-        let mut nodes = vec![0.0; self.nodes.len()];
-        for (index, _) in self.filled.iter().enumerate().filter(|(_, f)| **f) {
-            let range = index * FIELDS..(index + 1) * FIELDS;
-            nodes[range.clone()].copy_from_slice(&self.nodes[range]);
-        }
         Self {
             soil: self.soil,
             wheel: self.wheel,
-            nodes,
-            filled: self.filled.clone(),
+            layers: self.layers.clone(),
             arcs: self.arcs.clone(),
         }
     }
@@ -160,11 +245,17 @@ impl ContactTable {
     /// against the resultants' growth: the worst measured is 2.2e-2 (the
     /// paper's Table 1 soil).
     pub const SHALLOW_TOLERANCE: f64 = 3e-2;
+    /// The bound in a rut 1% to 50% of the radius deep, at sinkages of
+    /// 0.3% to 60% of the radius below its floor, against
+    /// [`WongReeceSoil::resultants_in_rut`]: the worst measured is 4.2e-2
+    /// (snow, 0.3% to 3% below the floor). In shallower ruts the rut axis
+    /// is coarse against such sinkages: 0.11 of the load on every preset
+    /// but snow, 0.51 on snow (`tests/contact_table.rs`).
+    pub const RUT_TOLERANCE: f64 = 5e-2;
 
     /// The law of `soil` for `wheel`; no node is computed yet.
     pub fn new(soil: WongReeceSoil, wheel: Wheel) -> Self {
-        let nodes = TILES.iter().product::<usize>() * TILE_NODES;
-        let arcs = (0..=CELLS[0])
+        let arcs = (0..=VIRGIN.cells[0])
             .map(|k| {
                 let z = Self::sinkage_at(&wheel, k);
                 let at = |gravity| {
@@ -186,13 +277,12 @@ impl ContactTable {
                 }
             })
             .collect();
+        let mut layers: Box<[Layer]> = (0..=RUT_CELLS + 1).map(|_| Layer::default()).collect();
+        layers[0].reserve(VIRGIN);
         Self {
             soil,
             wheel,
-            // Zeros from the allocator's zeroed pages, committed as the
-            // nodes are filled.
-            nodes: vec![0.0; nodes * FIELDS],
-            filled: vec![false; nodes],
+            layers,
             arcs,
         }
     }
@@ -215,23 +305,20 @@ impl ContactTable {
     /// The bytes the nodes filled so far take \[B\], with the table's
     /// bookkeeping.
     pub fn memory_bytes(&self) -> usize {
-        let filled = self.filled.iter().filter(|&&f| f).count();
-        filled * FIELDS * std::mem::size_of::<f32>()
-            + self.filled.len()
+        self.layers.iter().map(Layer::memory_bytes).sum::<usize>()
             + self.arcs.len() * std::mem::size_of::<ContactArc>()
     }
 
     /// The contact law in `state`, as [`crate::Model::contact`] gives it
-    /// for this soil, from the table on virgin soil; in a rut
-    /// (`state.rut_depth` > 0), whose history the table has no axis for,
-    /// from the model's quadrature.
+    /// for this soil, from the table; in a rut deeper than half the radius,
+    /// past the table's rut axis, from the model's quadrature.
     pub fn contact(&mut self, state: &ContactState) -> ContactAnswer {
         let (soil, wheel) = (self.soil, self.wheel);
-        if state.rut_depth > 0.0 {
+        if state.rut_depth > RUT_SPAN * wheel.radius() {
             return crate::Model::WongReece(soil).contact(&wheel, state);
         }
         wong_reece_answer(&soil, &wheel, state, |sinkage, slip, side| {
-            self.resultants_and_sines(sinkage, slip, side)
+            self.resultants_and_sines(sinkage, slip, side, state.rut_depth)
         })
     }
 
@@ -240,7 +327,20 @@ impl ContactTable {
     /// [`WongReeceSoil::resultants_with_side_slip`] gives them, from the
     /// table.
     pub fn resultants(&mut self, sinkage: f64, slip: f64, side: SideSlip) -> WongReeceResultants {
-        self.resultants_and_sines(sinkage, slip, side).0
+        self.resultants_and_sines(sinkage, slip, side, 0.0).0
+    }
+
+    /// The resultants at `sinkage` \[m\] below the floor of a rut
+    /// `rut_depth` \[m\] deep (held to [0, r / 2]), as
+    /// [`WongReeceSoil::resultants_in_rut`] gives them, from the table.
+    pub fn resultants_in_rut(
+        &mut self,
+        sinkage: f64,
+        slip: f64,
+        side: SideSlip,
+        rut_depth: f64,
+    ) -> WongReeceResultants {
+        self.resultants_and_sines(sinkage, slip, side, rut_depth).0
     }
 
     fn resultants_and_sines(
@@ -248,9 +348,10 @@ impl ContactTable {
         sinkage: f64,
         slip: f64,
         side: SideSlip,
+        rut_depth: f64,
     ) -> (WongReeceResultants, ArcSines) {
         let tan = side.tan_held();
-        let place = self.place(sinkage, slip, tan.abs());
+        let place = self.place(VIRGIN, sinkage, slip, tan.abs());
         let (k, t) = (place.cell[0], f64::from(place.fraction[0]));
         let arc = self.arcs[k].towards(self.arcs[k + 1], t);
         let slip = slip.clamp(-1.0, 1.0);
@@ -283,7 +384,10 @@ impl ContactTable {
             shear_strength,
             f_tau_y,
             _,
-        ] = self.interpolate(&place).to_array().map(f64::from);
+        ] = self
+            .interpolate_in_rut(&place, [sinkage, slip, tan.abs()], rut_depth)
+            .to_array()
+            .map(f64::from);
         let bulldozing = arc.bulldozing + side.gravity.max(0.0) * arc.bulldozing_per_gravity;
         let against = if side.tan_angle == 0.0 {
             0.0
@@ -308,14 +412,22 @@ impl ContactTable {
 
     /// The sinkage of node `k` along the first axis \[m\].
     fn sinkage_at(wheel: &Wheel, k: usize) -> f64 {
-        let a = k as f64 / CELLS[0] as f64;
+        let a = k as f64 / VIRGIN.cells[0] as f64;
         wheel.radius() * a * a
     }
 
-    /// The slip, |tan(beta)| and sinkage of node `k`.
-    fn state_at(&self, k: [usize; 3]) -> (f64, f64, f64) {
-        let s = 2.0 * k[1] as f64 / CELLS[1] as f64 - 1.0;
-        let b = k[2] as f64 / CELLS[2] as f64;
+    /// The rut depth of rut node `j` \[m\]: RUT_SPAN r (j / RUT_CELLS)^2,
+    /// the first a rut of vanishing depth, whose reloading line already
+    /// caps the stress near the floor.
+    fn rut_depth_at(wheel: &Wheel, j: usize) -> f64 {
+        let a = j as f64 / RUT_CELLS as f64;
+        (RUT_SPAN * wheel.radius() * a * a).max(f64::MIN_POSITIVE)
+    }
+
+    /// The sinkage, slip and |tan(beta)| of node `k` of `grid`.
+    fn state_at(&self, grid: Grid, k: [usize; 3]) -> (f64, f64, f64) {
+        let s = 2.0 * k[1] as f64 / grid.cells[1] as f64 - 1.0;
+        let b = k[2] as f64 / grid.cells[2] as f64;
         let beta = beta_max() * b * b;
         (
             Self::sinkage_at(&self.wheel, k[0]),
@@ -324,7 +436,7 @@ impl ContactTable {
         )
     }
 
-    fn place(&self, sinkage: f64, slip: f64, tan_abs: f64) -> Place {
+    fn place(&self, grid: Grid, sinkage: f64, slip: f64, tan_abs: f64) -> Place {
         let slip = slip.clamp(-1.0, 1.0);
         let coordinates = [
             (sinkage / self.wheel.radius()).clamp(0.0, 1.0).sqrt(),
@@ -335,50 +447,56 @@ impl ContactTable {
                 .clamp(0.0, 1.0)
                 .sqrt(),
         ];
-        let mut place = Place {
-            cell: [0; 3],
-            fraction: [0.0; 3],
-        };
-        for axis in 0..3 {
-            let c = coordinates[axis] * CELLS[axis] as f64;
+        let axes: [(usize, f32); 3] = std::array::from_fn(|axis| {
+            let c = coordinates[axis] * grid.cells[axis] as f64;
             // NaN lands in the first cell, as the quadrature holds a NaN
             // slip at its clamp.
-            let cell = (c.max(0.0) as usize).min(CELLS[axis] - 1);
-            place.cell[axis] = cell;
-            place.fraction[axis] = (c - cell as f64).clamp(0.0, 1.0) as f32;
+            let cell = (c.max(0.0) as usize).min(grid.cells[axis] - 1);
+            (cell, (c - cell as f64).clamp(0.0, 1.0) as f32)
+        });
+        Place {
+            cell: axes.map(|a| a.0),
+            fraction: axes.map(|a| a.1),
         }
-        place
     }
 
-    /// Where the cell's corners are stored, in sinkage-slip-side binary
-    /// order, each computed.
-    fn corners(&mut self, cell: [usize; 3]) -> [usize; 8] {
+    /// Where the cell's corners are stored in `layer`, in
+    /// sinkage-slip-side binary order, each computed.
+    fn corners(&mut self, layer: usize, cell: [usize; 3]) -> [usize; 8] {
+        let grid = if layer == 0 { VIRGIN } else { IN_RUT };
+        self.layers[layer].reserve(grid);
         std::array::from_fn(|corner| {
             let k = [
                 cell[0] + (corner >> 2),
                 cell[1] + ((corner >> 1) & 1),
                 cell[2] + (corner & 1),
             ];
-            let index = slot(k);
-            if !self.filled[index] {
-                let values = self.node(k);
-                self.nodes[index * FIELDS..(index + 1) * FIELDS].copy_from_slice(&values);
-                self.filled[index] = true;
+            let index = grid.slot(k);
+            if !self.layers[layer].filled[index] {
+                let values = self.node(layer, grid, k);
+                let layer = &mut self.layers[layer];
+                layer.nodes[index * FIELDS..(index + 1) * FIELDS].copy_from_slice(&values);
+                layer.filled[index] = true;
             }
             index
         })
     }
 
-    /// The tabulated resultants at node `k`, the bulldozing left out.
-    fn node(&self, k: [usize; 3]) -> [f32; FIELDS] {
-        let (sinkage, slip, tan) = self.state_at(k);
+    /// The tabulated resultants at node `k` of `layer`, the bulldozing
+    /// left out.
+    fn node(&self, layer: usize, grid: Grid, k: [usize; 3]) -> [f32; FIELDS] {
+        let (sinkage, slip, tan) = self.state_at(grid, k);
+        let rut_depth = match layer {
+            0 => 0.0,
+            _ => Self::rut_depth_at(&self.wheel, layer - 1),
+        };
         let side = SideSlip {
             tan_angle: tan,
             gravity: 0.0,
         };
         let r = self
             .soil
-            .resultants_for_table(&self.wheel, sinkage, slip, side);
+            .resultants_for_table(&self.wheel, sinkage, slip, side, rut_depth);
         [
             r.f_sigma_x,
             r.f_sigma_z,
@@ -392,10 +510,32 @@ impl ContactTable {
         .map(|v| v as f32)
     }
 
-    fn interpolate(&mut self, place: &Place) -> f32x8 {
-        let corners = self.corners(place.cell);
+    /// The tabulated resultants at `place` (the virgin grid's place of
+    /// `state`, sinkage, slip and |tan(beta)|) in a rut `rut_depth` deep,
+    /// on virgin soil at 0: linear between two rut nodes.
+    fn interpolate_in_rut(&mut self, place: &Place, state: [f64; 3], rut_depth: f64) -> f32x8 {
+        if rut_depth.is_nan() || rut_depth <= 0.0 {
+            return self.interpolate(0, place);
+        }
+        let place = &self.place(IN_RUT, state[0], state[1], state[2]);
+        let c = (rut_depth / (RUT_SPAN * self.wheel.radius()))
+            .min(1.0)
+            .sqrt()
+            * RUT_CELLS as f64;
+        let j = (c as usize).min(RUT_CELLS - 1);
+        let t = f32x8::splat((c - j as f64).clamp(0.0, 1.0) as f32);
+        let (a, b) = (
+            self.interpolate(j + 1, place),
+            self.interpolate(j + 2, place),
+        );
+        a + (b - a) * t
+    }
+
+    /// The tabulated resultants at `place` in `layer`, trilinear.
+    fn interpolate(&mut self, layer: usize, place: &Place) -> f32x8 {
+        let corners = self.corners(layer, place.cell);
         let [f0, f1, f2] = place.fraction.map(f32x8::splat);
-        let nodes = &self.nodes;
+        let nodes = &self.layers[layer].nodes;
         let node = |i: usize| {
             let start = i * FIELDS;
             let values: [f32; FIELDS] = nodes[start..start + FIELDS]

@@ -447,7 +447,7 @@ impl WongReeceSoil {
         self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), rut_depth, Rule::FULL)
     }
 
-    /// [`Self::resultants_with_side_slip_f32`] by [`Rule::TABLE`], for a
+    /// [`Self::resultants_in_rut_f32`] by [`Rule::TABLE`], for a
     /// [`crate::ContactTable`]'s nodes.
     pub(crate) fn resultants_for_table(
         &self,
@@ -455,8 +455,9 @@ impl WongReeceSoil {
         sinkage: f64,
         slip: f64,
         side: SideSlip,
+        rut_depth: f64,
     ) -> WongReeceResultants {
-        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), 0.0, Rule::TABLE)
+        self.integrate::<f32x4>(wheel, sinkage, slip, Some(side), rut_depth, Rule::TABLE)
     }
 
     fn integrate<L: Lanes>(

@@ -430,6 +430,8 @@ pub(crate) struct StepMemory {
     pub in_contact: bool,
     /// The normal force the soil applied \[N\].
     pub normal: f32,
+    /// The normal force of the soil's law at the step's start \[N\].
+    pub law_normal: f32,
     /// Whether that force sat at its row's bound.
     pub normal_at_bound: bool,
     /// The sinkage at the step's start below the collider's own surface
@@ -547,6 +549,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
     // it sank in the step before.
     let previous = rows::PreviousStep {
         normal: memory.normal,
+        law_normal: memory.law_normal,
         normal_at_bound: memory.normal_at_bound,
         sinkage: (memory.sinkage - rut_depth).max(0.0),
         dt: context.dt,
@@ -590,6 +593,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         // What the explicit form applies; an implicit wheel's is read from
         // its joints after the step.
         normal: evaluation.soil.desired.normal.max(0.0) as f32,
+        law_normal: evaluation.soil.desired.normal.max(0.0) as f32,
         normal_at_bound: false,
         sinkage: contact.frame.sinkage,
         yield_memory: rows.memory.shifted(rut_depth),

@@ -889,182 +889,194 @@ fn suspend(
     }
     // The suspension's length where it carries what the ground bears, and
     // the bounds of the rows along the ground.
-    let (l, l_start, evaluation, traction, bounds, lateral_damping, soil_stiffness) = match ground
-        .model
-    {
-        Some(model) => {
-            let mut table = match model {
-                Model::WongReece(soil) if wheel.tabulated => {
-                    Some(table_for(tables, &mut wheel.table, soil, &wheel.geometry))
-                }
-                _ => None,
-            };
-            let mut evaluate_with = |kinematics: Kinematics, sinkage: f32| {
-                evaluate(
-                    &Inputs {
-                        model,
-                        geometry: &wheel.geometry,
-                        mode: ApplicationMode::Implicit,
-                        regularization: Regularization::NONE,
-                        sinkage: sinkage.clamp(MIN_LINEARISATION_SINKAGE * r, r),
-                        rut_depth,
-                        kinematics,
-                        slip_speed_floor: floor,
-                        substep_dt: h,
-                        gravity: context.gravity,
-                    },
-                    table.as_deref_mut(),
-                )
-            };
-            let mut evaluate_at = |sinkage: f32| evaluate_with(kinematics, sinkage);
-            // Newton on spring(l) = cos F(z), z = (l - l_touch) cos and
-            // F(z) = F_n(z_e) + k (z - z_e) + c (z - z_prev) / h, from the
-            // sinkage z_e the law was evaluated at: with the law's upper
-            // stiffness estimate it never overshoots the equilibrium.
-            let newton =
-                |e: &super::evaluate::Evaluation, z_prev: f32, l_prev: f32, plastic: bool| {
-                    // Placing a wheel is quasi-static: no rate in the suspension.
-                    let damping = if plastic { s.damping } else { 0.0 };
-                    let z_e = e.sinkage;
-                    let (k, c) = bearing_law(e, plastic);
-                    let k_soil = k + c / h;
-                    let offset = e.soil.desired.normal.max(0.0) as f32 - k * z_e - c * z_prev / h;
-                    let numerator = s.stiffness * s.rest_length + damping * l_prev / h
-                        - cos * offset
-                        + cos * cos * k_soil * l_touch;
-                    let denominator = s.stiffness + damping / h + k_soil * cos * cos;
-                    ((numerator / denominator - l_touch) * cos).clamp(0.0, r)
-                };
-            // A wheel meeting the soil starts where its suspension and the
-            // soil's law balance at the chassis' pose (a few Newton steps on
-            // the law alone); after that the soil's yield is its memory.
-            let (z_prev, l_start) = match wheel.sinkage.map(|z| z - rut_depth).filter(|&z| z > 0.0)
-            {
-                Some(z) => (z, l_prev),
-                None => {
-                    let mut z = ((l_prev - l_touch) * cos).clamp(0.0, r);
-                    for _ in 0..FIRST_CONTACT_ITERATIONS {
-                        let Some(e) = evaluate_at(z) else { break };
-                        z = newton(&e, z, l_prev, false);
+    let (l, l_start, evaluation, traction, mut bounds, lateral_damping, soil_stiffness) =
+        match ground.model {
+            Some(model) => {
+                let mut table = match model {
+                    Model::WongReece(soil) if wheel.tabulated => {
+                        Some(table_for(tables, &mut wheel.table, soil, &wheel.geometry))
                     }
-                    (z, l_touch + z / cos)
-                }
-            };
-            let Some(e) = evaluate_at(z_prev) else {
-                return airborne(wheel, spin);
-            };
-            // A plastic soil resists sinking with its rate resistance too,
-            // and does not spring back: a wheel rises out of its sinkage
-            // only by rolling onto fresh soil, over its front arc's length.
-            let rise_rate = match e.soil.bearing {
-                Bearing::Plastic(p) => (h * kinematics.u_forward.abs()
-                    / (p.relaxation_length.max(1e-6) as f32))
-                    .min(1.0),
-                Bearing::Elastic(_) => 1.0,
-            };
-            let sinking = newton(&e, z_prev, l_start, true);
-            // A soil that yields gives under more load at its stiffness and
-            // rate resistance; one that holds is rigid to the chassis.
-            let (sinkage, soil_stiffness) = if sinking < z_prev {
-                (z_prev + rise_rate * (sinking - z_prev), f32::INFINITY)
-            } else {
-                let (k, c) = bearing_law(&e, true);
-                (sinking, k + c / h)
-            };
-            let l = (l_touch + sinkage / cos)
-                .clamp(l_touch.max(l_min), l_max)
-                .min(l_touch + r / cos);
-            let d = &e.soil.desired;
-            let hold = kinematics.rest(floor);
-            let capacity = e.soil.lateral_capacity as f32;
-            // At rest a hard row holds up to the patch's capacity (a car
-            // parks on a side slope); moving, the paper's eq. 17 as the body
-            // wheels' default lateral row: a damper giving the model's force
-            // at the slip angle, up to the capacity, so a skid-steered
-            // vehicle's wheels slide sideways as the model says.
-            let (lateral, lateral_damping) = if hold == 0.0 {
-                let u = kinematics
-                    .u_rim_lateral
-                    .abs()
-                    .max(context.settings.regularization_speed_floor);
-                (capacity, e.soil.lateral.abs() as f32 / u)
-            } else {
-                ((e.soil.lateral.abs() as f32).max(hold * capacity), 0.0)
-            };
-            // The traction's slope from a second evaluation, the slip
-            // velocity moved away from zero slip by the rim.
-            let slip_velocity = -kinematics.u_traction;
-            let signed = |w: f32, traction: f64| w.signum() * traction.abs() as f32;
-            let speed = kinematics
-                .u_forward
-                .abs()
-                .max(kinematics.rim_speed().abs())
-                .max(floor);
-            let force = signed(slip_velocity, d.traction);
-            let near = |c: &TractionSlope| {
-                c.soil == frame.soil
-                    && (c.slip - e.slip.ratio).abs() <= SLOPE_REUSE_SLIP
-                    && (c.sinkage - z_prev).abs() <= SLOPE_REUSE_SINKAGE * c.sinkage
-            };
-            let per_slip = match wheel.traction_slope.filter(near) {
-                Some(cached) => cached.per_slip,
-                None => {
-                    let dw =
-                        TRACTION_SLOPE_STEP * speed * if slip_velocity < 0.0 { -1.0 } else { 1.0 };
-                    let moved = Kinematics {
-                        u_traction: kinematics.u_traction - dw,
-                        spin: kinematics.spin + dw / r,
-                        ..kinematics
+                    _ => None,
+                };
+                let mut evaluate_with = |kinematics: Kinematics, sinkage: f32| {
+                    evaluate(
+                        &Inputs {
+                            model,
+                            geometry: &wheel.geometry,
+                            mode: ApplicationMode::Implicit,
+                            regularization: Regularization::NONE,
+                            sinkage: sinkage.clamp(MIN_LINEARISATION_SINKAGE * r, r),
+                            rut_depth,
+                            kinematics,
+                            slip_speed_floor: floor,
+                            substep_dt: h,
+                            gravity: context.gravity,
+                        },
+                        table.as_deref_mut(),
+                    )
+                };
+                let mut evaluate_at = |sinkage: f32| evaluate_with(kinematics, sinkage);
+                // Newton on spring(l) = cos F(z), z = (l - l_touch) cos and
+                // F(z) = F_n(z_e) + k (z - z_e) + c (z - z_prev) / h, from the
+                // sinkage z_e the law was evaluated at: with the law's upper
+                // stiffness estimate it never overshoots the equilibrium.
+                let newton =
+                    |e: &super::evaluate::Evaluation, z_prev: f32, l_prev: f32, plastic: bool| {
+                        // Placing a wheel is quasi-static: no rate in the suspension.
+                        let damping = if plastic { s.damping } else { 0.0 };
+                        let z_e = e.sinkage;
+                        let (k, c) = bearing_law(e, plastic);
+                        let k_soil = k + c / h;
+                        let offset =
+                            e.soil.desired.normal.max(0.0) as f32 - k * z_e - c * z_prev / h;
+                        let numerator = s.stiffness * s.rest_length + damping * l_prev / h
+                            - cos * offset
+                            + cos * cos * k_soil * l_touch;
+                        let denominator = s.stiffness + damping / h + k_soil * cos * cos;
+                        ((numerator / denominator - l_touch) * cos).clamp(0.0, r)
                     };
-                    let per_slip = evaluate_with(moved, z_prev).map_or(0.0, |m| {
-                        ((signed(slip_velocity + dw, m.soil.desired.traction) - force) / dw * speed)
-                            .max(0.0)
-                    });
-                    wheel.traction_slope = Some(TractionSlope {
-                        per_slip,
-                        slip: e.slip.ratio,
-                        sinkage: z_prev,
-                        soil: frame.soil,
-                    });
-                    per_slip
-                }
-            };
-            let slope = per_slip / speed;
-            let traction = TractionLaw {
-                slip_velocity,
-                force,
-                slope,
-                capacity,
-            };
-            let bounds = [d.compaction.abs() as f32, d.residual_torque as f32, lateral];
-            (
-                l,
-                l_start,
-                Some(e),
-                traction,
-                bounds,
-                lateral_damping,
-                soil_stiffness,
-            )
-        }
-        None => (
-            l_touch.clamp(l_min, l_max),
-            l_prev,
-            None,
-            TractionLaw {
-                slip_velocity: 0.0,
-                force: 0.0,
-                slope: f32::INFINITY,
-                capacity: 0.0,
-            },
-            [0.0; 3],
-            0.0,
-            f32::INFINITY,
-        ),
-    };
+                // A wheel meeting the soil starts where its suspension and the
+                // soil's law balance at the chassis' pose (a few Newton steps on
+                // the law alone); after that the soil's yield is its memory.
+                let (z_prev, l_start) =
+                    match wheel.sinkage.map(|z| z - rut_depth).filter(|&z| z > 0.0) {
+                        Some(z) => (z, l_prev),
+                        None => {
+                            let mut z = ((l_prev - l_touch) * cos).clamp(0.0, r);
+                            for _ in 0..FIRST_CONTACT_ITERATIONS {
+                                let Some(e) = evaluate_at(z) else { break };
+                                z = newton(&e, z, l_prev, false);
+                            }
+                            (z, l_touch + z / cos)
+                        }
+                    };
+                let Some(e) = evaluate_at(z_prev) else {
+                    return airborne(wheel, spin);
+                };
+                // A plastic soil resists sinking with its rate resistance too,
+                // and does not spring back: a wheel rises out of its sinkage
+                // only by rolling onto fresh soil, over its front arc's length.
+                let rise_rate = match e.soil.bearing {
+                    Bearing::Plastic(p) => (h * kinematics.u_forward.abs()
+                        / (p.relaxation_length.max(1e-6) as f32))
+                        .min(1.0),
+                    Bearing::Elastic(_) => 1.0,
+                };
+                let sinking = newton(&e, z_prev, l_start, true);
+                // A soil that yields gives under more load at its stiffness and
+                // rate resistance; one that holds is rigid to the chassis.
+                let (sinkage, soil_stiffness) = if sinking < z_prev {
+                    (z_prev + rise_rate * (sinking - z_prev), f32::INFINITY)
+                } else {
+                    let (k, c) = bearing_law(&e, true);
+                    (sinking, k + c / h)
+                };
+                let l = (l_touch + sinkage / cos)
+                    .clamp(l_touch.max(l_min), l_max)
+                    .min(l_touch + r / cos);
+                let d = &e.soil.desired;
+                let hold = kinematics.rest(floor);
+                let capacity = e.soil.lateral_capacity as f32;
+                // At rest a hard row holds up to the patch's capacity (a car
+                // parks on a side slope); moving, the paper's eq. 17 as the body
+                // wheels' default lateral row: a damper giving the model's force
+                // at the slip angle, up to the capacity, so a skid-steered
+                // vehicle's wheels slide sideways as the model says.
+                let (lateral, lateral_damping) = if hold == 0.0 {
+                    let u = kinematics
+                        .u_rim_lateral
+                        .abs()
+                        .max(context.settings.regularization_speed_floor);
+                    (capacity, e.soil.lateral.abs() as f32 / u)
+                } else {
+                    ((e.soil.lateral.abs() as f32).max(hold * capacity), 0.0)
+                };
+                // The traction's slope from a second evaluation, the slip
+                // velocity moved away from zero slip by the rim.
+                let slip_velocity = -kinematics.u_traction;
+                let signed = |w: f32, traction: f64| w.signum() * traction.abs() as f32;
+                let speed = kinematics
+                    .u_forward
+                    .abs()
+                    .max(kinematics.rim_speed().abs())
+                    .max(floor);
+                let force = signed(slip_velocity, d.traction);
+                let near = |c: &TractionSlope| {
+                    c.soil == frame.soil
+                        && (c.slip - e.slip.ratio).abs() <= SLOPE_REUSE_SLIP
+                        && (c.sinkage - z_prev).abs() <= SLOPE_REUSE_SINKAGE * c.sinkage
+                };
+                let per_slip = match wheel.traction_slope.filter(near) {
+                    Some(cached) => cached.per_slip,
+                    None => {
+                        let dw = TRACTION_SLOPE_STEP
+                            * speed
+                            * if slip_velocity < 0.0 { -1.0 } else { 1.0 };
+                        let moved = Kinematics {
+                            u_traction: kinematics.u_traction - dw,
+                            spin: kinematics.spin + dw / r,
+                            ..kinematics
+                        };
+                        let per_slip = evaluate_with(moved, z_prev).map_or(0.0, |m| {
+                            ((signed(slip_velocity + dw, m.soil.desired.traction) - force) / dw
+                                * speed)
+                                .max(0.0)
+                        });
+                        wheel.traction_slope = Some(TractionSlope {
+                            per_slip,
+                            slip: e.slip.ratio,
+                            sinkage: z_prev,
+                            soil: frame.soil,
+                        });
+                        per_slip
+                    }
+                };
+                let slope = per_slip / speed;
+                let traction = TractionLaw {
+                    slip_velocity,
+                    force,
+                    slope,
+                    capacity,
+                };
+                let bounds = [d.compaction.abs() as f32, d.residual_torque as f32, lateral];
+                (
+                    l,
+                    l_start,
+                    Some(e),
+                    traction,
+                    bounds,
+                    lateral_damping,
+                    soil_stiffness,
+                )
+            }
+            None => (
+                l_touch.clamp(l_min, l_max),
+                l_prev,
+                None,
+                TractionLaw {
+                    slip_velocity: 0.0,
+                    force: 0.0,
+                    slope: f32::INFINITY,
+                    capacity: 0.0,
+                },
+                [0.0; 3],
+                0.0,
+                f32::INFINITY,
+            ),
+        };
     let suspension_force =
         (s.stiffness * (s.rest_length - l) - s.damping * (l - l_start) / h).clamp(0.0, s.max_force);
     let normal = suspension_force / cos;
+    // The step before's telemetry is still the wheel's: its law's normal
+    // force and the one the soil applied.
+    let before = &wheel.telemetry.wheel;
+    if let Some(e) = evaluation
+        .as_ref()
+        .filter(|_| before.in_contact && before.soil.is_some())
+    {
+        let n = before.component(ReactionComponent::Normal);
+        bounds[0] *= super::rows::carried(e, n.desired, n.applied) as f32;
+    }
     let friction = evaluation.is_none().then_some(ground.friction);
     // The suspension's force against the chassis' motion along the
     // normal over the step: its spring and damper in series with the soil.
@@ -1289,8 +1301,9 @@ fn finish(
             forward_ws: frame.forward_ws,
             mobility_number: evaluation.and_then(|e| e.soil.mobility_number.map(|b| b as f32)),
             // The suspension held at the axle's depth carries more than
-            // the soil's law there.
-            clamped: soil && sinkage >= rows.radius,
+            // the soil's law there; the depth is (l - l_touch) cos, held to
+            // r, which rounds to within a few f32 ulps of it.
+            clamped: soil && sinkage >= rows.radius * (1.0 - 8.0 * f32::EPSILON),
             components,
         },
         suspension_length: l,

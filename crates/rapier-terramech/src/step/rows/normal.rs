@@ -44,6 +44,8 @@ pub(super) const MIN_ROLLING_SPEED: f32 = 1e-2;
 pub(crate) struct PreviousStep {
     /// The normal force the soil applied \[N\].
     pub normal: f32,
+    /// The normal force of the soil's law at its start \[N\].
+    pub law_normal: f32,
     /// Whether that force sat at its bound.
     pub normal_at_bound: bool,
     /// The sinkage at its start \[m\].

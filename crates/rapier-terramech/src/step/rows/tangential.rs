@@ -10,12 +10,15 @@ use crate::telemetry::ReactionComponent;
 use crate::wheel::Regularization;
 
 /// The traction, compaction, residual torque and lateral rows, indexed by
-/// [`ReactionComponent`] (the normal's slot left default).
+/// [`ReactionComponent`] (the normal's slot left default); `carried` in
+/// [0, 1] is the part of the law's normal stress the soil bears (see
+/// [`super::rows`]), which the compaction resistance follows.
 pub(crate) fn tangential_rows(
     e: &Evaluation,
     k: &Kinematics,
     reg: Regularization,
     settings: &TerramechSettings,
+    carried: f64,
 ) -> [Row; 5] {
     let row = |regularized: bool, desired: f64, full: f64, u: f32| {
         if regularized {
@@ -33,8 +36,12 @@ pub(crate) fn tangential_rows(
     let mut rows = [Row::default(); 5];
     rows[ReactionComponent::Traction as usize] =
         row(reg.traction, d.traction, f.traction, k.u_traction);
-    rows[ReactionComponent::Compaction as usize] =
-        row(reg.compaction, d.compaction, f.compaction, k.u_forward);
+    rows[ReactionComponent::Compaction as usize] = row(
+        reg.compaction,
+        carried * d.compaction,
+        carried * f.compaction,
+        k.u_forward,
+    );
     let torque = ReactionComponent::ResidualTorque as usize;
     rows[torque] = if d.residual_torque * f64::from(k.spin) < 0.0
         && k.rim_speed().abs() > settings.slip_speed_floor

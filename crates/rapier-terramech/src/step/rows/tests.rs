@@ -52,6 +52,7 @@ fn plastic_at(force: f64) -> PlasticBearing {
 /// A step before that carried 500 N, sinking 1 mm in 10 ms, on Earth.
 const PREVIOUS: PreviousStep = PreviousStep {
     normal: 500.0,
+    law_normal: 500.0,
     normal_at_bound: false,
     sinkage: 0.049,
     dt: 0.01,
@@ -305,4 +306,37 @@ fn a_spring_normal_row_shifts_its_target_by_the_offset() {
     // -D (u - u_R) - c = -D (u - (u_R - c / D)) with c = 500.
     let normal = r.rows[0];
     assert!((normal.target - (0.2 - 500.0 / 50.0)).abs() < 1e-5);
+}
+
+/// A wheel the soil carried with 500 N in the step before, where the law
+/// at its sinkage bore 2000 N (rolled onto firmer soil), meets a quarter
+/// of the law's compaction resistance; one the law carried, all of it; on
+/// an elastic soil, all of it whatever carried it.
+#[test]
+fn the_compaction_follows_the_part_of_the_law_that_carries_the_wheel() {
+    let bound = |e: &Evaluation, law_normal: f32| {
+        let previous = PreviousStep {
+            law_normal,
+            ..PREVIOUS
+        };
+        let r = rows(
+            e,
+            &at(1.0, 1.0),
+            Regularization::NONE,
+            &TerramechSettings::default(),
+            0.004,
+            &previous,
+        );
+        r.rows[ReactionComponent::Compaction as usize].upper
+    };
+    let e = evaluation(2000.0);
+    assert!((bound(&e, 2000.0) - 0.25 * 120.0).abs() < 1e-4);
+    assert!((bound(&e, 500.0) - 120.0).abs() < 1e-4);
+    let mut elastic = e;
+    elastic.soil.bearing = Bearing::Elastic(ElasticBearing {
+        upper: 4000.0,
+        damping: 100.0,
+        rest_speed: 0.0,
+    });
+    assert!((bound(&elastic, 2000.0) - 120.0).abs() < 1e-4);
 }
