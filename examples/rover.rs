@@ -39,8 +39,9 @@ const DT: f32 = 1.0 / 60.0;
 /// Headless, it drives a scripted course (accelerate on firm ground, cross
 /// onto loose sand, climb the ramp, turn) at a fixed 60 Hz step without a
 /// window and prints one JSON line: distance_m, max_sinkage_m, mean_slip,
-/// max_rut_depth_m and rut_area_m2 (the soils' records), finite, upright,
-/// steps. It exits 1 when the run went non-finite or the
+/// max_rut_depth_m and rut_area_m2 (the soils' records),
+/// all_wheels_on_ground_fraction (the steps on which every wheel touched
+/// the ground over all steps), finite, upright, steps. It exits 1 when the run went non-finite or the
 /// rover rolled over, 2 on bad flags or, for the window, without a display.
 #[derive(Debug, Parser)]
 #[command(name = PROGRAM)]
@@ -173,12 +174,13 @@ fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
     let m = *app.world().resource::<Metrics>();
     let (rut_depth, rut_area, _) = ruts(app.world().resource::<TerramechState>());
     println!(
-        "{{\"distance_m\":{},\"max_sinkage_m\":{},\"mean_slip\":{},\"max_rut_depth_m\":{},\"rut_area_m2\":{},\"finite\":{},\"upright\":{},\"steps\":{}}}",
+        "{{\"distance_m\":{},\"max_sinkage_m\":{},\"mean_slip\":{},\"max_rut_depth_m\":{},\"rut_area_m2\":{},\"all_wheels_on_ground_fraction\":{},\"finite\":{},\"upright\":{},\"steps\":{}}}",
         json(m.distance),
         json(m.max_sinkage),
         json(m.mean_slip() as f32),
         json(rut_depth),
         json(rut_area),
+        json(m.all_wheels_on_ground_fraction() as f32),
         m.finite,
         m.upright,
         m.steps

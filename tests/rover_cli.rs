@@ -28,10 +28,13 @@ fn headless_course_prints_its_json_line() {
                 "mean_slip",
                 "max_rut_depth_m",
                 "rut_area_m2",
+                "all_wheels_on_ground_fraction",
                 "steps",
             ],
             &["finite", "upright"],
         );
+        let on_ground = json["all_wheels_on_ground_fraction"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&on_ground), "{vehicle}: {on_ground}");
         // The soils remember the tracks by default.
         assert!(json["rut_area_m2"].as_f64().unwrap() > 0.0, "{vehicle}");
         // Exit 0 means a finite run that stayed upright.

@@ -102,6 +102,8 @@ pub struct Metrics {
     pub max_normal: f32,
     /// Wheel-steps whose model input was clamped (sinkage past the axle).
     pub clamped: u64,
+    /// Steps on which every wheel touched the ground.
+    pub all_wheels_on_ground: u64,
     /// The chassis and where it was at the last step.
     last: Option<(Entity, Vec3)>,
 }
@@ -120,6 +122,7 @@ impl Default for Metrics {
             max_slip: 0.0,
             max_normal: 0.0,
             clamped: 0,
+            all_wheels_on_ground: 0,
             last: None,
         }
     }
@@ -142,6 +145,15 @@ pub fn ruts(state: &TerramechState) -> (f32, f32, usize) {
 }
 
 impl Metrics {
+    /// The fraction of the steps on which every wheel touched the ground.
+    pub fn all_wheels_on_ground_fraction(&self) -> f64 {
+        if self.steps == 0 {
+            0.0
+        } else {
+            self.all_wheels_on_ground as f64 / self.steps as f64
+        }
+    }
+
     /// Mean |slip| over wheels in contact.
     pub fn mean_slip(&self) -> f64 {
         if self.slip_count == 0 {
@@ -487,6 +499,7 @@ pub fn measure(
     metrics.steps += 1;
     metrics.max_speed = metrics.max_speed.max(velocity.linear.length());
     let raycast = vehicles.iter().flat_map(|v| v.0.iter().map(|t| &t.wheel));
+    let mut all_on_ground = true;
     for t in wheels.iter().map(|t| &t.0).chain(raycast) {
         let t: &WheelTelemetry = t;
         let normal = t
@@ -501,7 +514,9 @@ pub fn measure(
             metrics.max_normal = metrics.max_normal.max(normal);
             metrics.clamped += u64::from(t.clamped);
         }
+        all_on_ground &= t.in_contact;
     }
+    metrics.all_wheels_on_ground += u64::from(all_on_ground);
 }
 
 /// Whether a rover is to be set down: at start and after a reset. It is

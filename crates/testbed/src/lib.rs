@@ -1,6 +1,6 @@
 //! What the workspace's examples, tests and benchmarks share, free of Bevy:
 //! one-line command-line failures, PNG plots, the paper's single-wheel rig
-//! and its runs, the four-wheel rover in plain Rapier, the demo terrain,
+//! and its runs, the four-wheel and the rocker-bogie rover in plain Rapier, the demo terrain,
 //! the measured-wheel files and a Rapier world stepped through the plugin. Not a public API
 //! (`publish = false`).
 
@@ -8,6 +8,7 @@ pub mod car;
 pub mod multipass;
 pub mod plot;
 pub mod rig;
+pub mod rocker_bogie;
 pub mod rover;
 pub mod single_wheel;
 pub mod terrain;

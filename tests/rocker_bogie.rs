@@ -1,0 +1,150 @@
+//! The rocker-bogie rover (`testbed::rocker_bogie`): its linkage keeps
+//! every wheel on the ground over the demo terrain's bumps, where the
+//! four-wheel rover, jointed straight to its chassis, lifts wheels; and its
+//! steering drives the circle its angles are set for.
+
+use rapier_terramech::{ApplicationMode, Regularization, WheelHandle};
+use rapier3d::prelude::*;
+use terramech::{Model, Preset};
+use testbed::rocker_bogie::{RockerBogie, RockerBogieSpec};
+use testbed::rover::Rover;
+use testbed::terrain::{Heightmap, assets_dir};
+use testbed::world::SoilWorld;
+
+const DT: f32 = 1.0 / 60.0;
+
+/// Whether every one of `wheels` touched the soil in the last step.
+fn all_on_ground(world: &SoilWorld, wheels: &[WheelHandle]) -> bool {
+    let plugin = world.plugin.as_ref().unwrap();
+    wheels
+        .iter()
+        .all(|w| plugin.wheels.get(*w).unwrap().telemetry().in_contact)
+}
+
+/// A world on the demo terrain and a pose at (x, y) (z up; y > 0 is the
+/// firm clay, y < 0 the loose sand), heading +x, 1 cm above the highest
+/// ground within 1.5 m of it, from which a rover drops onto its wheels.
+fn on_terrain(x: f32, y: f32) -> (SoilWorld, Pose) {
+    let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
+    let (world, _) = SoilWorld::on_demo_terrain(&heightmap, None).unwrap();
+    let ground = (-3..=3)
+        .flat_map(|i| (-3..=3).map(move |j| (0.5 * i as f32, 0.5 * j as f32)))
+        .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
+        .fold(f32::MIN, f32::max);
+    (
+        world,
+        Pose::from_translation(Vector::new(x, y, ground + 0.01)),
+    )
+}
+
+/// The fraction of 15 s at full throttle, from being dropped at (x, y), on
+/// which every wheel of the rocker-bogie rover, and of the four-wheel
+/// rover, touched the soil.
+fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
+    let steps = (15.0 / DT) as usize;
+    let (mut world, pose) = on_terrain(x, y);
+    let rover = RockerBogie::spawn_in(
+        &mut world,
+        &RockerBogieSpec::default(),
+        pose,
+        ApplicationMode::Implicit,
+        Regularization::default(),
+    );
+    let mut rocker_bogie = 0usize;
+    for _ in 0..steps {
+        let torques = rover.motor_torques(&world.physics.bodies, 1.0);
+        rover.drive(&mut world.physics.bodies, torques);
+        world.step();
+        rocker_bogie += usize::from(all_on_ground(&world, &rover.wheels));
+    }
+    let (mut world, pose) = on_terrain(x, y);
+    let rover = Rover::spawn_in(
+        &mut world,
+        pose,
+        ApplicationMode::Implicit,
+        Regularization::default(),
+    );
+    let mut four_wheel = 0usize;
+    for _ in 0..steps {
+        let torques = rover.motor_torques(&world.physics.bodies, 1.0);
+        rover.drive(&mut world.physics.bodies, torques);
+        world.step();
+        four_wheel += usize::from(all_on_ground(&world, &rover.wheels.unwrap()));
+    }
+    let n = steps as f64;
+    (rocker_bogie as f64 / n, four_wheel as f64 / n)
+}
+
+/// Over the lanes' 6 cm bumps, on the firm clay and on the loose sand, the
+/// rocker-bogie rover has every wheel on the ground on at least 95% of the
+/// steps, the drop it is spawned with included. On the clay, which carries
+/// the wheels a fraction of a millimetre deep, the four-wheel rover lifts a
+/// wheel on half of them; in the sand every wheel of either sinks in.
+#[test]
+fn every_wheel_stays_on_the_ground_over_the_bumps() {
+    for (soil, y) in [("firm", 15.0), ("loose", -15.0)] {
+        let (rocker_bogie, four_wheel) = fractions_on_ground(-60.0, y);
+        println!("{soil}: rocker-bogie {rocker_bogie:.3}, four-wheel {four_wheel:.3}");
+        assert!(
+            rocker_bogie >= 0.95,
+            "{soil}: every wheel down on {rocker_bogie:.3} of the steps"
+        );
+        if soil == "firm" {
+            assert!(
+                four_wheel < 0.8,
+                "the four-wheel rover kept every wheel down on {four_wheel:.3} of the steps"
+            );
+        }
+    }
+}
+
+/// Steered for a turn of `radius` [m] (positive left) and held at 1 m/s on
+/// flat firm clay, the body's centre (on the middle axle, the turn's line)
+/// runs a circle of that radius: after a quarter turn to settle, the mean
+/// distance over a full turn from the mean position is the radius within
+/// 10%.
+fn circle_radius(radius: f32) -> f32 {
+    let model = Model::from(Preset::HeavyClay);
+    let (mut world, _) = SoilWorld::on_soil_box(Some(model), DT, Rotation::IDENTITY);
+    let rover = RockerBogie::spawn_in(
+        &mut world,
+        &RockerBogieSpec::default(),
+        Pose::from_translation(Vector::new(0.0, 0.0, 0.02)),
+        ApplicationMode::Implicit,
+        Regularization::default(),
+    );
+    rover.steer(
+        &mut world.physics.impulse_joints,
+        rover.steering_for(radius),
+    );
+    let speed = 1.0;
+    let lap = std::f32::consts::TAU * radius.abs() / speed;
+    let mut path = Vec::new();
+    for step in 0..((1.25 * lap + 2.0) / DT) as usize {
+        let body = &world.physics.bodies[rover.body];
+        let throttle = (2.0 * (speed - body.linvel().length())).clamp(-1.0, 1.0);
+        let torques = rover.motor_torques(&world.physics.bodies, throttle);
+        rover.drive(&mut world.physics.bodies, torques);
+        world.step();
+        if step as f32 * DT > 0.25 * lap + 2.0 {
+            path.push(world.physics.bodies[rover.body].translation());
+        }
+    }
+    let centre = path.iter().copied().sum::<Vector>() / path.len() as f32;
+    path.iter()
+        .map(|p| (*p - centre).truncate().length())
+        .sum::<f32>()
+        / path.len() as f32
+}
+
+#[test]
+fn the_rover_drives_the_circle_its_steering_is_set_for() {
+    for radius in [5.0, -5.0, 10.0] {
+        let driven = circle_radius(radius);
+        println!("radius {radius} m: drove {driven} m");
+        assert!(
+            (driven - radius.abs()).abs() < 0.1 * radius.abs(),
+            "steered for {radius} m, drove a circle of {driven} m"
+        );
+    }
+}
