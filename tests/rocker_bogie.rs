@@ -42,6 +42,16 @@ fn on_terrain(x: f32, y: f32) -> (SoilWorld, Pose) {
 /// rover, touched the soil.
 fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
     let steps = (15.0 / DT) as usize;
+    // `drive` sets a rover's torques in the world and names its wheels.
+    let fraction = |mut world: SoilWorld, drive: &dyn Fn(&mut SoilWorld) -> Vec<WheelHandle>| {
+        let mut on = 0usize;
+        for _ in 0..steps {
+            let wheels = drive(&mut world);
+            world.step();
+            on += usize::from(all_on_ground(&world, &wheels));
+        }
+        on as f64 / steps as f64
+    };
     let (mut world, pose) = on_terrain(x, y);
     let rover = RockerBogie::spawn_in(
         &mut world,
@@ -50,13 +60,11 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
         ApplicationMode::Implicit,
         Regularization::default(),
     );
-    let mut rocker_bogie = 0usize;
-    for _ in 0..steps {
+    let rocker_bogie = fraction(world, &|world| {
         let torques = rover.motor_torques(&world.physics.bodies, 1.0);
         rover.drive(&mut world.physics.bodies, torques);
-        world.step();
-        rocker_bogie += usize::from(all_on_ground(&world, &rover.wheels));
-    }
+        rover.wheels.to_vec()
+    });
     let (mut world, pose) = on_terrain(x, y);
     let rover = Rover::spawn_in(
         &mut world,
@@ -64,15 +72,12 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
         ApplicationMode::Implicit,
         Regularization::default(),
     );
-    let mut four_wheel = 0usize;
-    for _ in 0..steps {
+    let four_wheel = fraction(world, &|world| {
         let torques = rover.motor_torques(&world.physics.bodies, 1.0);
         rover.drive(&mut world.physics.bodies, torques);
-        world.step();
-        four_wheel += usize::from(all_on_ground(&world, &rover.wheels.unwrap()));
-    }
-    let n = steps as f64;
-    (rocker_bogie as f64 / n, four_wheel as f64 / n)
+        rover.wheels.unwrap().to_vec()
+    });
+    (rocker_bogie, four_wheel)
 }
 
 /// Over the lanes' 6 cm bumps, on the firm clay and on the loose sand, the
