@@ -262,6 +262,7 @@ impl RaycastWheelBuilder {
             travel: 1.0,
             traction_slope: None,
             held: None,
+            normal_before: None,
             tabulated: self.tabulated,
             ground_query: self.ground_query,
             table: None,
@@ -319,6 +320,10 @@ pub struct RaycastWheel {
     /// What its rows along the ground held at the last step's end, the
     /// next step's first guess; None after a step off the ground.
     pub(crate) held: Option<crate::step::HeldRows>,
+    /// The soil law's normal force and the one the soil applied at the
+    /// last step \[N\], None off the soil: what carried the wheel
+    /// (`rows::carried`).
+    pub(crate) normal_before: Option<[f32; 2]>,
     pub(crate) tabulated: bool,
     pub(crate) ground_query: GroundQuery,
     /// The index of the table of the soil it last touched among the

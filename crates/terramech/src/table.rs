@@ -51,6 +51,7 @@ const VIRGIN: Grid = Grid {
 const IN_RUT: Grid = Grid {
     cells: [VIRGIN.cells[0], VIRGIN.cells[1] / 2, VIRGIN.cells[2] / 2],
 };
+const _: () = assert!(IN_RUT.cells[0] == VIRGIN.cells[0]);
 /// Cells along sqrt(z_p / (RUT_SPAN r)), the rut's depth.
 const RUT_CELLS: usize = 16;
 /// The deepest rut tabulated, as a fraction of the radius: a wheel in a
@@ -351,7 +352,10 @@ impl ContactTable {
         rut_depth: f64,
     ) -> (WongReeceResultants, ArcSines) {
         let tan = side.tan_held();
-        let place = self.place(VIRGIN, sinkage, slip, tan.abs());
+        let in_rut = rut_depth > 0.0;
+        // Both grids share the sinkage axis the arcs are tabulated along.
+        let grid = if in_rut { IN_RUT } else { VIRGIN };
+        let place = self.place(grid, sinkage, slip, tan.abs());
         let (k, t) = (place.cell[0], f64::from(place.fraction[0]));
         let arc = self.arcs[k].towards(self.arcs[k + 1], t);
         let slip = slip.clamp(-1.0, 1.0);
@@ -384,10 +388,13 @@ impl ContactTable {
             shear_strength,
             f_tau_y,
             _,
-        ] = self
-            .interpolate_in_rut(&place, [sinkage, slip, tan.abs()], rut_depth)
-            .to_array()
-            .map(f64::from);
+        ] = if in_rut {
+            self.interpolate_in_rut(&place, rut_depth)
+        } else {
+            self.interpolate(0, &place)
+        }
+        .to_array()
+        .map(f64::from);
         let bulldozing = arc.bulldozing + side.gravity.max(0.0) * arc.bulldozing_per_gravity;
         let against = if side.tan_angle == 0.0 {
             0.0
@@ -510,14 +517,9 @@ impl ContactTable {
         .map(|v| v as f32)
     }
 
-    /// The tabulated resultants at `place` (the virgin grid's place of
-    /// `state`, sinkage, slip and |tan(beta)|) in a rut `rut_depth` deep,
-    /// on virgin soil at 0: linear between two rut nodes.
-    fn interpolate_in_rut(&mut self, place: &Place, state: [f64; 3], rut_depth: f64) -> f32x8 {
-        if rut_depth.is_nan() || rut_depth <= 0.0 {
-            return self.interpolate(0, place);
-        }
-        let place = &self.place(IN_RUT, state[0], state[1], state[2]);
+    /// The tabulated resultants at `place` (on [`IN_RUT`]) in a rut
+    /// `rut_depth` \[m\] (> 0) deep: linear between two rut nodes.
+    fn interpolate_in_rut(&mut self, place: &Place, rut_depth: f64) -> f32x8 {
         let c = (rut_depth / (RUT_SPAN * self.wheel.radius()))
             .min(1.0)
             .sqrt()

@@ -802,6 +802,7 @@ fn suspend(
         wheel.suspension_length = l_free;
         wheel.sinkage = None;
         wheel.held = None;
+        wheel.normal_before = None;
         wheel.telemetry = RaycastWheelTelemetry {
             suspension_length: l_free,
             spin,
@@ -1067,15 +1068,8 @@ fn suspend(
     let suspension_force =
         (s.stiffness * (s.rest_length - l) - s.damping * (l - l_start) / h).clamp(0.0, s.max_force);
     let normal = suspension_force / cos;
-    // The step before's telemetry is still the wheel's: its law's normal
-    // force and the one the soil applied.
-    let before = &wheel.telemetry.wheel;
-    if let Some(e) = evaluation
-        .as_ref()
-        .filter(|_| before.in_contact && before.soil.is_some())
-    {
-        let n = before.component(ReactionComponent::Normal);
-        bounds[0] *= super::rows::carried(e, n.desired, n.applied) as f32;
+    if let (Some(e), Some([law, applied])) = (&evaluation, wheel.normal_before) {
+        bounds[0] *= super::rows::carried(e, law, applied) as f32;
     }
     let friction = evaluation.is_none().then_some(ground.friction);
     // The suspension's force against the chassis' motion along the
@@ -1246,6 +1240,7 @@ fn finish(
     let rut_depth = rut.map_or(0.0, |t| t.sample.depth);
     let total_sinkage = sinkage + rut_depth;
     wheel.sinkage = soil.then_some(total_sinkage);
+    wheel.normal_before = evaluation.map(|e| [e.soil.desired.normal.max(0.0) as f32, normal]);
     if let Some(t) = rut {
         let half_width = 0.5 * wheel.geometry.width() as f32;
         let press = t
