@@ -111,52 +111,100 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scripted course: (until t \[s\], throttle, heading \[rad\] about +y,
-/// positive towards -z), each leg steered to its heading by [`script`].
-const COURSE: [(f32, f32, f32); 6] = [
-    (6.0, 1.0, 0.0),           // accelerate on firm ground
-    (13.0, 0.7, -0.7),         // onto the loose sand (z > 0)
-    (17.0, 1.0, 0.0),          // across it
-    (22.0, 0.7, 0.6),          // back onto firm ground
-    (30.0, 1.0, 0.0),          // and up the ramp
-    (f32::INFINITY, 1.0, 1.2), // turn left on the ramp, and on
+/// The scripted course: waypoints (x, z) \[m\] driven to in turn at full
+/// throttle: along the firm clay's bumps, onto the loose sand (z > 0),
+/// across it, back onto the clay, up the firm ramp and left on the
+/// plateau. The rocker-bogie, at a rover's pace, drives its first half in
+/// 40 s; the four-wheel rovers most of it.
+const COURSE: [Vec2; 8] = [
+    Vec2::new(-45.0, -10.0),
+    Vec2::new(-30.0, 8.0),
+    Vec2::new(-14.0, 8.0),
+    Vec2::new(0.0, -10.0),
+    Vec2::new(18.0, -10.0),
+    Vec2::new(48.0, -10.0),
+    Vec2::new(60.0, -12.0),
+    Vec2::new(62.0, -28.0),
 ];
 
-/// Steer per radian of heading error.
-const STEER_GAIN: f32 = 2.0;
-/// The least command the inner wheels keep in a turn: the course steers
-/// at most the throttle less this, so that they keep driving forwards
-/// rather than reversing into their own ruts.
-const INNER_THROTTLE: f32 = 0.1;
+/// How near a waypoint counts as reached \[m\].
+const ARRIVED: f32 = 3.0;
 
-/// The course's command at `t` \[s\] for a chassis heading `heading`
-/// \[rad\]: a driver holding each leg's heading, as one would on soft
-/// soil, where an open-loop turn ends wherever the ruts let it.
-fn script(t: f32, heading: f32) -> Drive {
-    let (_, throttle, target) = COURSE
-        .iter()
-        .copied()
-        .find(|(until, _, _)| t < *until)
-        .unwrap_or_default();
-    let error = (target - heading + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
-        - std::f32::consts::PI;
-    Drive {
-        throttle,
-        steer: {
-            let most = (throttle - INNER_THROTTLE).max(0.0);
-            (STEER_GAIN * error).clamp(-most, most)
-        },
+/// Skid steer per radian of heading error.
+const STEER_GAIN: f32 = 2.0;
+/// The least command a skid-steered rover's inner wheels keep in a turn:
+/// the course steers at most the throttle less this, so that they keep
+/// driving forwards rather than reversing into their own ruts.
+const INNER_THROTTLE: f32 = 0.1;
+/// The shortest distance the rocker-bogie's driver aims its curvature at
+/// \[m\]: a waypoint nearer is steered for as if it were this far.
+const LOOKAHEAD: f32 = 6.0;
+
+/// The driver of the course: the waypoint it drives to next.
+#[derive(Resource, Debug, Default)]
+struct Course {
+    next: usize,
+}
+
+impl Course {
+    /// The command for a chassis at `position` (x, z) \[m\] heading
+    /// `heading` \[rad\] about +y (0 along +x, positive towards -z): full
+    /// throttle towards the next waypoint, and stopped past the last. The
+    /// rocker-bogie steers for the arc through the waypoint (pure pursuit:
+    /// curvature 2 sin(alpha) / L at bearing alpha and distance L), the
+    /// skid-steered rovers in proportion to the heading error.
+    fn drive(&mut self, vehicle: Vehicle, position: Vec2, heading: f32) -> Drive {
+        while self
+            .next_point()
+            .is_some_and(|p| p.distance(position) < ARRIVED)
+        {
+            self.next += 1;
+        }
+        let Some(target) = self.next_point() else {
+            return Drive::default();
+        };
+        let to = target - position;
+        let bearing = (-to.y).atan2(to.x);
+        let error = (bearing - heading + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
+            - std::f32::consts::PI;
+        let throttle = 1.0;
+        let steer = match vehicle {
+            Vehicle::RockerBogie => {
+                let curvature = 2.0 * error.sin() / to.length().max(LOOKAHEAD);
+                curvature * testbed::rocker_bogie::MIN_TURN_RADIUS
+            }
+            Vehicle::FourWheel | Vehicle::Raycast => STEER_GAIN * error,
+        };
+        let most = (throttle - INNER_THROTTLE).max(0.0);
+        Drive {
+            throttle,
+            steer: steer.clamp(-most, most),
+        }
+    }
+
+    fn next_point(&self) -> Option<Vec2> {
+        COURSE.get(self.next).copied()
     }
 }
 
-/// The chassis' heading about +y \[rad\]: 0 along +x, positive towards -z.
-fn heading(app: &mut App) -> f32 {
+/// The chassis' position (x, z) \[m\] and heading about +y \[rad\]: 0
+/// along +x, positive towards -z.
+fn chassis_pose(transform: &Transform) -> (Vec2, f32) {
+    let forward = transform.rotation * Vec3::X;
+    (
+        Vec2::new(transform.translation.x, transform.translation.z),
+        (-forward.z).atan2(forward.x),
+    )
+}
+
+/// The course's next command for the chassis in `app`.
+fn script(app: &mut App, course: &mut Course, vehicle: Vehicle) -> Drive {
     let mut chassis = app
         .world_mut()
         .query_filtered::<&Transform, With<RoverChassis>>();
-    chassis.single(app.world()).map_or(0.0, |t| {
-        let forward = t.rotation * Vec3::X;
-        (-forward.z).atan2(forward.x)
+    chassis.single(app.world()).map_or(Drive::default(), |t| {
+        let (position, heading) = chassis_pose(t);
+        course.drive(vehicle, position, heading)
     })
 }
 
@@ -166,8 +214,9 @@ fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
         return ExitCode::from(1);
     };
     let steps = (seconds / DT).round() as u64;
-    for k in 0..steps {
-        let drive = script(k as f32 * DT, heading(&mut app));
+    let mut course = Course::default();
+    for _ in 0..steps {
+        let drive = script(&mut app, &mut course, setup.vehicle);
         *app.world_mut().resource_mut::<Drive>() = drive;
         app.update();
     }
@@ -542,8 +591,9 @@ fn switch_keys(
     }
     if keys.just_pressed(KeyCode::KeyV) {
         setup.vehicle = match setup.vehicle {
-            Vehicle::BodyWheels => Vehicle::Raycast,
-            Vehicle::Raycast => Vehicle::BodyWheels,
+            Vehicle::RockerBogie => Vehicle::FourWheel,
+            Vehicle::FourWheel => Vehicle::Raycast,
+            Vehicle::Raycast => Vehicle::RockerBogie,
         };
     }
     if keys.just_pressed(KeyCode::KeyR) || keys.just_pressed(KeyCode::KeyV) {
@@ -597,9 +647,9 @@ fn hud(
         ModelKind::ConeIndex(Decomposition::TorqueEquivalent) => "cone index (torque-eq.)",
     };
     let (vehicle, mode) = match (setup.vehicle, setup.mode) {
-        (Vehicle::Raycast, _) => ("ray-cast twin", "implicit"),
-        (Vehicle::BodyWheels, ApplicationMode::Implicit) => ("wheel bodies", "implicit"),
-        (Vehicle::BodyWheels, ApplicationMode::Explicit { .. }) => ("wheel bodies", "explicit"),
+        (Vehicle::Raycast, _) => ("four-wheel ray-cast twin", "implicit"),
+        (Vehicle::RockerBogie, mode) => ("rocker-bogie", mode_name(mode)),
+        (Vehicle::FourWheel, mode) => ("four-wheel", mode_name(mode)),
     };
     let mut s = format!(
         "speed {speed:5.2} m/s   at ({:.1}, {:.1}) m, height {:.1} m   throttle {:.1} steer {:.1}{}\n{vehicle} [V]   model {model} [M]   {mode} [E]   reset [R]\n",
@@ -623,8 +673,9 @@ fn hud(
             .flat_map(|v| v.0.iter().map(|t| &t.wheel).enumerate()),
     );
     rows.sort_by_key(|(w, _)| *w);
+    let count = rows.len();
     for (w, t) in rows {
-        let name = ["FL", "FR", "RL", "RR"][w.min(3)];
+        let name = wheel_name(count, w);
         let c = &t.components;
         s.push_str(&format!(
             "{name}    {:5.2}  {:5.1} mm  {:7.0}  {:7.0}  {:7.0}   {}\n",
@@ -638,6 +689,13 @@ fn hud(
     }
     s.push_str("W/S throttle  A/D steer  drag to orbit, scroll to zoom");
     text.0 = s;
+}
+
+fn mode_name(mode: ApplicationMode) -> &'static str {
+    match mode {
+        ApplicationMode::Implicit => "implicit",
+        ApplicationMode::Explicit { .. } => "explicit",
+    }
 }
 
 fn take_screenshot(

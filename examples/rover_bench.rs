@@ -14,6 +14,7 @@ use rapier_terramech::{
 };
 use rapier3d::prelude::*;
 use terramech::Model;
+use testbed::rocker_bogie::{RockerBogie, RockerBogieSpec};
 use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec, Vehicle};
 use testbed::terrain::Heightmap;
 use testbed::terrain::{SoilRegion, assets_dir};
@@ -23,16 +24,25 @@ use testbed::{fail, parse_args};
 const PROGRAM: &str = "rover_bench";
 
 /// Lanes across the terrain (along y) and the spacing of the grid \[m\]:
-/// 1000 rovers fill 50 columns of 20 lanes, with room to drive for a few
-/// seconds before the columns close up or reach the terrain's end. Every
+/// 1000 four-wheel rovers fill 50 columns of 20 lanes, with room to drive
+/// for a few seconds before the columns close up or reach the terrain's
+/// end; the rocker-bogie rovers, 2.7 m long, take columns 3.2 m apart
+/// ([`column_spacing`]), 40 of them before the rim. Every
 /// rover starts on the flat ground inside the rim (`assets/terrain`), whose
 /// 45 degree slopes rise from |y| = 34 m and from x = -74 m: a first column
 /// on the rim sent its rovers down the slope (the lone rover of
 /// `--rovers 1` started in the rim's corner).
 const LANES: usize = 20;
 const LANE_SPACING: f32 = 3.2;
-const COLUMN_SPACING: f32 = 2.6;
 const FIRST_COLUMN_X: f32 = -72.0;
+
+/// The distance between columns of `vehicle` \[m\], and how many fit.
+fn column_spacing(vehicle: Vehicle) -> (f32, usize) {
+    match vehicle {
+        Vehicle::RockerBogie => (3.2, 40),
+        Vehicle::FourWheel | Vehicle::Raycast => (2.6, 50),
+    }
+}
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum SteppingArg {
@@ -46,11 +56,12 @@ enum SteppingArg {
     Unchanged,
 }
 
-/// Microseconds per 60 Hz step of N rovers like the demo's (chassis on four
-/// wheels driven at full throttle by the demo's motors, firm and loose
-/// Wong-Reece soil on the demo's heightfield), with the soil plugin at its
-/// default settings and with rigid contacts (friction 0.8, Rapier's default
-/// integration parameters), stepped interleaved in one process.
+/// Microseconds per 60 Hz step of N rovers like the demo's (the six-wheel
+/// rocker-bogie or the four-wheel rover, driven at full throttle by their
+/// motors, firm and loose Wong-Reece soil on the demo's heightfield), with
+/// the soil plugin at its default settings and with rigid contacts
+/// (friction 0.8, Rapier's default integration parameters), stepped
+/// interleaved in one process.
 ///
 /// Prints CSV to stdout: rovers, steps (timed steps per repeat),
 /// us_per_step_rigid, us_per_step_soil (medians over the repeats), ratio
@@ -60,7 +71,8 @@ enum SteppingArg {
 #[derive(Debug, Parser)]
 #[command(name = PROGRAM)]
 struct Args {
-    /// Rover counts, comma-separated, each in [1, 1000].
+    /// Rover counts, comma-separated, each in [1, 1000] (four wheels) or
+    /// [1, 800] (rocker-bogie).
     #[arg(long, value_delimiter = ',', default_value = "1,10,100,1000")]
     rovers: Vec<usize>,
     /// Timed steps per repeat, >= 1.
@@ -80,10 +92,11 @@ struct Args {
     /// bounds).
     #[arg(long)]
     regularized: bool,
-    /// The rovers: the demo's, with wheel bodies (against the same rovers
-    /// on rigid contacts), or its ray-cast twin (against Rapier's
+    /// The rovers: the rocker-bogie or the four-wheel rover, with wheel
+    /// bodies (against the same rovers on rigid contacts), or the
+    /// four-wheel rover's ray-cast twin (against Rapier's
     /// `DynamicRayCastVehicleController` twin on the rigid terrain).
-    #[arg(long, value_enum, default_value_t)]
+    #[arg(long, value_enum, default_value = "four-wheel")]
     vehicle: Vehicle,
     /// Let the soils remember the rovers' ruts (deformation records of
     /// 5 cm cells): compare the soil figures with a run without.
@@ -96,7 +109,7 @@ fn main() -> ExitCode {
         Ok(args) => args,
         Err(code) => return code,
     };
-    let max = LANES * 50;
+    let max = LANES * column_spacing(args.vehicle).1;
     if let Some(bad) = args.rovers.iter().find(|&&n| n == 0 || n > max) {
         return fail(PROGRAM, format!("--rovers: {bad} is not in [1, {max}]"));
     }
@@ -133,17 +146,23 @@ fn main() -> ExitCode {
         ruts: args.ruts,
     };
     match args.vehicle {
-        Vehicle::BodyWheels => println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio"),
+        Vehicle::RockerBogie | Vehicle::FourWheel => {
+            println!("rovers,steps,us_per_step_rigid,us_per_step_soil,ratio")
+        }
         Vehicle::Raycast => {
             println!("rovers,steps,us_per_step_rapier_raycast,us_per_step_soil_raycast,ratio")
         }
     }
     for &count in &args.rovers {
-        let poses = starting_poses(&heightmap, count);
+        let poses = starting_poses(&heightmap, count, args.vehicle);
         let (mut reference, mut soil): (Box<dyn Fleet>, Box<dyn Fleet>) = match args.vehicle {
-            Vehicle::BodyWheels => (
+            Vehicle::FourWheel => (
                 Box::new(BodyFleet::new(&heightmap, &poses, None)),
                 Box::new(BodyFleet::new(&heightmap, &poses, Some(&soil))),
+            ),
+            Vehicle::RockerBogie => (
+                Box::new(RockerBogieFleet::new(&heightmap, &poses, None)),
+                Box::new(RockerBogieFleet::new(&heightmap, &poses, Some(&soil))),
             ),
             Vehicle::Raycast => (
                 Box::new(RapierRaycastFleet::new(&heightmap, &poses)),
@@ -173,13 +192,20 @@ fn main() -> ExitCode {
         println!("{count},{},{r:.2},{s:.2},{:.3}", args.steps, s / r);
         eprintln!(
             "{PROGRAM}: {count} rovers: plugin pre+post step {:.3} us per wheel, Rapier {:.1} us per rover; reference {}, soil {}",
-            median(&mut t_plugin) / (4 * count) as f64,
+            median(&mut t_plugin) / (wheels_per_rover(args.vehicle) * count) as f64,
             (s - median(&mut t_plugin)) / count as f64,
             reference.progress(),
             soil.progress(),
         );
     }
     ExitCode::SUCCESS
+}
+
+fn wheels_per_rover(vehicle: Vehicle) -> usize {
+    match vehicle {
+        Vehicle::RockerBogie => 6,
+        Vehicle::FourWheel | Vehicle::Raycast => 4,
+    }
 }
 
 /// The soil side's models (firm, loose) and plugin settings.
@@ -190,13 +216,24 @@ struct SoilSetup<'a> {
     ruts: bool,
 }
 
-/// `count` rovers' poses on the flat ground inside the rim, in columns of
-/// [`LANES`] lanes, each just above the highest ground under its wheels.
-fn starting_poses(heightmap: &Heightmap, count: usize) -> Vec<Pose> {
-    let spec = RoverSpec::default();
+/// `count` rovers' poses of `vehicle` on the flat ground inside the rim, in
+/// columns of [`LANES`] lanes, each just above the highest ground under its
+/// wheels.
+fn starting_poses(heightmap: &Heightmap, count: usize, vehicle: Vehicle) -> Vec<Pose> {
+    let (half_length, half_width) = match vehicle {
+        Vehicle::RockerBogie => {
+            let spec = RockerBogieSpec::default();
+            (0.5 * spec.wheelbase, 0.5 * spec.track)
+        }
+        Vehicle::FourWheel | Vehicle::Raycast => {
+            let spec = RoverSpec::default();
+            (0.5 * spec.wheelbase, 0.5 * spec.track)
+        }
+    };
+    let (spacing, _) = column_spacing(vehicle);
     (0..count)
         .map(|k| {
-            let x = FIRST_COLUMN_X + (k / LANES) as f32 * COLUMN_SPACING;
+            let x = FIRST_COLUMN_X + (k / LANES) as f32 * spacing;
             // Lanes alternate between the firm half (y > 0) and the loose
             // one, outwards from the soils' boundary at y = 0, so that a
             // lone rover starts on the firm ground as the demo's does and a
@@ -204,7 +241,7 @@ fn starting_poses(heightmap: &Heightmap, count: usize) -> Vec<Pose> {
             let lane = k % LANES;
             let side = if lane.is_multiple_of(2) { 1.0 } else { -1.0 };
             let y = side * (0.5 + (lane / 2) as f32) * LANE_SPACING;
-            let (hx, hy) = (0.5 * spec.wheelbase, 0.5 * spec.track);
+            let (hx, hy) = (half_length, half_width);
             let ground = [(0.0, 0.0), (hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)]
                 .into_iter()
                 .map(|(dx, dy)| heightmap.height_at_z_up(x + dx, y + dy))
@@ -283,6 +320,47 @@ impl Fleet for BodyFleet {
             // The demo's motors hold the rigid rovers to a rover's pace; a
             // constant torque low enough to do that (25 N m) does not turn
             // a wheel on the loose sand, and every rover there stood still.
+            let torques = rover.motor_torques(&self.world.physics.bodies, 1.0);
+            rover.drive(&mut self.world.physics.bodies, torques);
+        }
+        self.world.step();
+    }
+
+    fn world(&self) -> &SoilWorld {
+        &self.world
+    }
+}
+
+/// Rocker-bogie rovers, on soil or rigid wheel contacts.
+struct RockerBogieFleet {
+    world: SoilWorld,
+    rovers: Vec<RockerBogie>,
+}
+
+impl RockerBogieFleet {
+    fn new(heightmap: &Heightmap, poses: &[Pose], soil: Option<&SoilSetup<'_>>) -> Self {
+        let regularization = soil.map_or(Regularization::default(), |s| s.regularization);
+        let mut world = terrain_world(heightmap, soil);
+        let spec = RockerBogieSpec::default();
+        let rovers = poses
+            .iter()
+            .map(|&pose| {
+                RockerBogie::spawn_in(
+                    &mut world,
+                    &spec,
+                    pose,
+                    ApplicationMode::Implicit,
+                    regularization,
+                )
+            })
+            .collect();
+        Self { world, rovers }
+    }
+}
+
+impl Fleet for RockerBogieFleet {
+    fn step(&mut self) {
+        for rover in &self.rovers {
             let torques = rover.motor_torques(&self.world.physics.bodies, 1.0);
             rover.drive(&mut self.world.physics.bodies, torques);
         }

@@ -53,7 +53,7 @@ fn close(got: f64, want: f64, tolerance: f64) -> bool {
 
 #[test]
 fn each_pass_sinks_to_the_steady_state_of_the_rut_before_it() {
-    for preset in [Preset::Table1, Preset::LeteSand] {
+    for preset in [Preset::Table1, Preset::LeteSand, Preset::HeavyClay] {
         let soil = preset.soil().wong_reece.unwrap();
         let rows = run(Model::WongReece(soil), &[LOAD; 4], SLIP);
         let mut rut = 0.0;

@@ -58,12 +58,12 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
         &RockerBogieSpec::default(),
         pose,
         ApplicationMode::Implicit,
-        Regularization::default(),
+        Regularization::ALL,
     );
     let rocker_bogie = fraction(world, &|world| {
         let torques = rover.motor_torques(&world.physics.bodies, 1.0);
         rover.drive(&mut world.physics.bodies, torques);
-        rover.wheels.to_vec()
+        rover.wheels.unwrap().to_vec()
     });
     let (mut world, pose) = on_terrain(x, y);
     let rover = Rover::spawn_in(
@@ -87,7 +87,7 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
 /// wheel on half of them; in the sand every wheel of either sinks in.
 #[test]
 fn every_wheel_stays_on_the_ground_over_the_bumps() {
-    for (soil, y) in [("firm", 15.0), ("loose", -15.0)] {
+    for (soil, y) in [("firm", 15.0), ("firm10", 10.0), ("loose", -15.0)] {
         let (rocker_bogie, four_wheel) = fractions_on_ground(-60.0, y);
         println!("{soil}: rocker-bogie {rocker_bogie:.3}, four-wheel {four_wheel:.3}");
         assert!(
@@ -120,7 +120,7 @@ fn circle_radius(radius: f32) -> f32 {
     );
     rover.steer(
         &mut world.physics.impulse_joints,
-        rover.steering_for(radius),
+        RockerBogieSpec::default().steering_for(radius),
     );
     let speed = 1.0;
     let lap = std::f32::consts::TAU * radius.abs() / speed;

@@ -1,5 +1,5 @@
 //! The rover demo's world, headless: loose sand against firm ground, the
-//! ramp, and turning.
+//! ramp, and turning, for the rocker-bogie and the four-wheel rover.
 
 use std::path::Path;
 
@@ -18,14 +18,21 @@ fn heightmap() -> Heightmap {
     Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap()
 }
 
-/// Drives the rover from (x, z) with `drive` for `seconds`; returns the
+/// Drives `vehicle` from (x, z) with `drive` for `seconds`; returns the
 /// metrics and the chassis transform.
-fn drive_from(x: f32, z: f32, drive: Drive, seconds: f32) -> (Metrics, Transform) {
-    drive_watching(x, z, drive, seconds, |_| {})
+fn drive_from(
+    vehicle: Vehicle,
+    x: f32,
+    z: f32,
+    drive: Drive,
+    seconds: f32,
+) -> (Metrics, Transform) {
+    drive_watching(vehicle, x, z, drive, seconds, |_| {})
 }
 
 /// [`drive_from`], handing `watch` the chassis transform after every step.
 fn drive_watching(
+    vehicle: Vehicle,
     x: f32,
     z: f32,
     drive: Drive,
@@ -34,6 +41,7 @@ fn drive_watching(
 ) -> (Metrics, Transform) {
     let setup = RoverSetup {
         start: Vec2::new(x, z),
+        vehicle,
         ..RoverSetup::default()
     };
     let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
@@ -58,29 +66,35 @@ const FULL: Drive = Drive {
 
 #[test]
 fn loose_sand_sinks_deeper_and_slips_more_than_firm_ground() {
-    let (firm, _) = drive_from(-60.0, -15.0, FULL, 8.0);
-    let (sand, _) = drive_from(-60.0, 15.0, FULL, 8.0);
-    println!("firm {firm:?}\nsand {sand:?}");
-    assert!(firm.finite && sand.finite && firm.upright && sand.upright);
-    assert!(
-        sand.max_sinkage > 1.5 * firm.max_sinkage,
-        "sinkage sand {} firm {}",
-        sand.max_sinkage,
-        firm.max_sinkage
-    );
-    assert!(
-        sand.mean_slip() > firm.mean_slip(),
-        "slip sand {} firm {}",
-        sand.mean_slip(),
-        firm.mean_slip()
-    );
-    assert!(firm.distance > 5.0, "firm distance {}", firm.distance);
+    for vehicle in [Vehicle::RockerBogie, Vehicle::FourWheel] {
+        let (firm, _) = drive_from(vehicle, -60.0, -15.0, FULL, 8.0);
+        let (sand, _) = drive_from(vehicle, -60.0, 15.0, FULL, 8.0);
+        println!("{vehicle:?}: firm {firm:?}\nsand {sand:?}");
+        assert!(firm.finite && sand.finite && firm.upright && sand.upright);
+        assert!(
+            sand.max_sinkage > 1.5 * firm.max_sinkage,
+            "{vehicle:?}: sinkage sand {} firm {}",
+            sand.max_sinkage,
+            firm.max_sinkage
+        );
+        assert!(
+            sand.mean_slip() > firm.mean_slip(),
+            "{vehicle:?}: slip sand {} firm {}",
+            sand.mean_slip(),
+            firm.mean_slip()
+        );
+        assert!(
+            firm.distance > 5.0,
+            "{vehicle:?}: firm distance {}",
+            firm.distance
+        );
+    }
 }
 
 #[test]
 fn climbs_the_firm_ramp_and_slows_on_the_sand_ramp() {
-    let (firm, firm_end) = drive_from(5.0, -15.0, FULL, 20.0);
-    let (sand, sand_end) = drive_from(5.0, 15.0, FULL, 20.0);
+    let (firm, firm_end) = drive_from(Vehicle::FourWheel, 5.0, -15.0, FULL, 20.0);
+    let (sand, sand_end) = drive_from(Vehicle::FourWheel, 5.0, 15.0, FULL, 20.0);
     println!("firm {firm:?} {firm_end:?}\nsand {sand:?} {sand_end:?}");
     assert!(
         firm_end.translation.y > 4.0,
@@ -104,7 +118,7 @@ fn skid_steering_turns_the_rover() {
     // The yaw summed step by step, so that a turn past half a revolution
     // still counts.
     let (mut yaw, mut last) = (0.0f32, Vec3::X);
-    let (m, _) = drive_watching(-60.0, -15.0, steer, 10.0, |transform| {
+    let (m, _) = drive_watching(Vehicle::FourWheel, -60.0, -15.0, steer, 10.0, |transform| {
         let heading = transform.rotation * Vec3::X;
         yaw += (last.x * heading.z - last.z * heading.x).atan2(last.dot(heading));
         last = heading;
@@ -115,65 +129,159 @@ fn skid_steering_turns_the_rover() {
     assert!(m.upright);
 }
 
-/// Driven straight from the firm ground onto the loose sand at throttle
-/// 0.6, the rover keeps going, and each wheel's sinkage on the sand is
+/// Driven straight from the firm ground onto the loose sand, the rover
+/// keeps going, and each wheel's sinkage on the sand is
 /// within 10% of the steady state's at its load and slip (the sand's
-/// Wong-Reece model, `Model::sinkage_for_load`), on soil without records,
-/// where the rear wheels meet virgin soil as the steady state does.
+/// Wong-Reece model, `Model::sinkage_for_load`, for the wheel's geometry
+/// in the plugin), on soil without records, where the wheels behind meet
+/// virgin soil as the steady state does.
 #[test]
 fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
-    use bevy_terramech::SoilWheelTelemetry;
-    use terramech::{Model, Wheel};
+    use bevy_terramech::{SoilWheelTelemetry, TerramechState};
+    use terramech::Model;
+    let soil = terramech::Soil::load(assets_dir().join("soils/loose.soil.toml")).unwrap();
+    let model = Model::WongReece(soil.wong_reece.unwrap());
+    // Each starts 6 m before the sand and must end well onto it: the
+    // four-wheel rover at up to 3 m/s, the rocker-bogie at a rover's 1.5
+    // and at full throttle, since a wheel of its carrying 1470 N rolls
+    // through this sand only on 110 N m (`drawbar_curve --soil-file
+    // assets/soils/loose.soil.toml --load 1470 --radius 0.25 --width
+    // 0.4`: zero pull at zero slip), more than 0.6 of its motors' 150.
+    let runs = [
+        (Vehicle::FourWheel, 0.6, 12.0, 8.0),
+        (Vehicle::RockerBogie, 1.0, 14.0, 4.0),
+    ];
+    for (vehicle, throttle, seconds, onto) in runs {
+        let setup = RoverSetup {
+            start: Vec2::new(-40.0, -6.0),
+            heading: -std::f32::consts::FRAC_PI_2,
+            ruts: false,
+            vehicle,
+            ..RoverSetup::default()
+        };
+        let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
+        *app.world_mut().resource_mut::<Drive>() = Drive {
+            throttle,
+            steer: 0.0,
+        };
+        for _ in 0..(seconds / DT) as usize {
+            app.update();
+        }
+        let world = app.world_mut();
+        let (transform, velocity) = world
+            .query_filtered::<(&Transform, &bevy_rapier3d::prelude::Velocity), With<RoverChassis>>()
+            .single(world)
+            .map(|(t, v)| (*t, *v))
+            .unwrap();
+        let wheels: Vec<_> = world
+            .query::<(Entity, &SoilWheelTelemetry)>()
+            .iter(world)
+            .map(|(e, t)| (e, t.0))
+            .collect();
+        let state = world.resource::<TerramechState>();
+        println!("{vehicle:?}: {transform:?} {velocity:?}");
+        assert!(
+            transform.translation.z > onto,
+            "{vehicle:?} at {}",
+            transform.translation
+        );
+        assert!(velocity.linear.length() > 0.5, "{vehicle:?}: {velocity:?}");
+        assert_eq!(
+            wheels.len(),
+            if vehicle == Vehicle::RockerBogie {
+                6
+            } else {
+                4
+            }
+        );
+        for (entity, t) in wheels {
+            let wheel = state
+                .wheel(entity)
+                .and_then(|h| state.plugin.wheels.get(h))
+                .unwrap()
+                .geometry();
+            let load = f64::from(
+                t.component(rapier_terramech::ReactionComponent::Normal)
+                    .applied,
+            );
+            let slip = f64::from(t.slip).clamp(-1.0, 1.0);
+            let steady = model.sinkage_for_load(wheel, load, slip).unwrap();
+            let z = f64::from(t.sinkage);
+            println!("slip {slip} load {load} sinkage {z} steady {steady}");
+            assert!(
+                (z - steady).abs() < 0.1 * steady,
+                "{vehicle:?}: sinkage {z} m at slip {slip}, {load} N: steady state {steady} m"
+            );
+        }
+    }
+}
+
+/// Full left steer at half throttle: the rocker-bogie's corner wheels turn
+/// within a fifth of a second of the command, and the rover turns left
+/// on the curvature they are set for (within 15% once the turn is
+/// established, on the firm clay over the bumps).
+#[test]
+fn the_rocker_bogie_steers_at_once() {
+    let spec = RockerBogieSpec::default();
     let setup = RoverSetup {
-        start: Vec2::new(-40.0, -6.0),
-        heading: -std::f32::consts::FRAC_PI_2,
-        ruts: false,
+        start: Vec2::new(-60.0, -15.0),
+        vehicle: Vehicle::RockerBogie,
         ..RoverSetup::default()
     };
     let mut app = headless_app(setup, heightmap(), DT).expect("the soils load");
     *app.world_mut().resource_mut::<Drive>() = Drive {
-        throttle: 0.6,
-        steer: 0.0,
+        throttle: 0.5,
+        steer: 1.0,
     };
-    for _ in 0..(12.0 / DT) as usize {
+    let target = spec.steering_for_command(1.0);
+    let (mut yaw, mut last, mut travelled, mut previous) = (0.0f32, Vec3::X, 0.0f32, None);
+    for step in 0..(8.0 / DT) as usize {
         app.update();
+        let world = app.world_mut();
+        let chassis = *world
+            .query_filtered::<&Transform, With<RoverChassis>>()
+            .single(world)
+            .unwrap();
+        if step == (0.2 / DT) as usize {
+            // The front-left knuckle's angle to the chassis about its up axis.
+            let mut knuckles = world.query::<(&RoverPart, &Transform)>();
+            let angles: Vec<f32> = knuckles
+                .iter(world)
+                .filter(|(p, _)| p.kind == testbed::rocker_bogie::PartKind::Knuckle)
+                .map(|(_, t)| {
+                    let forward = chassis.rotation.inverse() * (t.rotation * Vec3::X);
+                    (-forward.z).atan2(forward.x).abs()
+                })
+                .collect();
+            println!("knuckle angles {angles:?}, set {target:?}");
+            assert_eq!(angles.len(), 4);
+            for (angle, set) in angles.iter().zip(target.iter().map(|a| a.abs()).cycle()) {
+                let _ = set;
+                assert!(
+                    target
+                        .iter()
+                        .any(|t| (angle - t.abs()).abs() < 0.1 * t.abs()),
+                    "a knuckle at {angle} rad of {target:?}"
+                );
+            }
+        }
+        if step as f32 * DT > 3.0 {
+            let heading = chassis.rotation * Vec3::X;
+            yaw += (last.x * heading.z - last.z * heading.x).atan2(last.dot(heading));
+            if let Some(p) = previous {
+                travelled += chassis.translation.distance(p);
+            }
+        }
+        last = chassis.rotation * Vec3::X;
+        previous = Some(chassis.translation);
     }
-    let world = app.world_mut();
-    let (transform, velocity) = world
-        .query_filtered::<(&Transform, &bevy_rapier3d::prelude::Velocity), With<RoverChassis>>()
-        .single(world)
-        .map(|(t, v)| (*t, *v))
-        .unwrap();
-    let soil = terramech::Soil::load(assets_dir().join("soils/loose.soil.toml")).unwrap();
-    let model = Model::WongReece(soil.wong_reece.unwrap());
-    let spec = RoverSpec::default();
-    let wheel = Wheel::new(f64::from(spec.wheel_radius), f64::from(spec.wheel_width)).unwrap();
-    let telemetry: Vec<_> = world
-        .query::<&SoilWheelTelemetry>()
-        .iter(world)
-        .map(|t| t.0)
-        .collect();
-    println!("{transform:?} {velocity:?}");
+    let curvature = -yaw / travelled;
+    let set = 1.0 / testbed::rocker_bogie::MIN_TURN_RADIUS;
+    println!("curvature {curvature} 1/m over {travelled} m, set {set}");
     assert!(
-        transform.translation.z > 8.0,
-        "at {}",
-        transform.translation
+        (curvature - set).abs() < 0.15 * set,
+        "turned at {curvature} 1/m, steered for {set}"
     );
-    assert!(velocity.linear.length() > 0.5, "{velocity:?}");
-    for t in telemetry {
-        let load = f64::from(
-            t.component(rapier_terramech::ReactionComponent::Normal)
-                .applied,
-        );
-        let slip = f64::from(t.slip).clamp(-1.0, 1.0);
-        let steady = model.sinkage_for_load(&wheel, load, slip).unwrap();
-        let z = f64::from(t.sinkage);
-        println!("slip {slip} load {load} sinkage {z} steady {steady}");
-        assert!(
-            (z - steady).abs() < 0.1 * steady,
-            "sinkage {z} m at slip {slip}, {load} N: steady state {steady} m"
-        );
-    }
 }
 
 /// The file reader, each read a few frames late: the soil assets arrive

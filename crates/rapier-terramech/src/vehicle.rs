@@ -263,6 +263,7 @@ impl RaycastWheelBuilder {
             traction_slope: None,
             held: None,
             normal_before: None,
+            floor_before: None,
             tabulated: self.tabulated,
             ground_query: self.ground_query,
             table: None,
@@ -324,6 +325,9 @@ pub struct RaycastWheel {
     /// last step \[N\], None off the soil: what carried the wheel
     /// (`rows::carried`).
     pub(crate) normal_before: Option<[f32; 2]>,
+    /// The rut depth it stood on at the last step \[m\], None off the
+    /// soil.
+    pub(crate) floor_before: Option<f32>,
     pub(crate) tabulated: bool,
     pub(crate) ground_query: GroundQuery,
     /// The index of the table of the soil it last touched among the

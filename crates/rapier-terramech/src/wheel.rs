@@ -278,6 +278,11 @@ impl Wheel {
         self.geometry.width() as f32
     }
 
+    /// The wheel's geometry (its model input).
+    pub fn geometry(&self) -> &terramech::Wheel {
+        &self.geometry
+    }
+
     /// The unit axle direction in the body's frame.
     pub fn axle(&self) -> Vector {
         self.axle_local

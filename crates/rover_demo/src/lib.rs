@@ -1,7 +1,8 @@
 //! The rover demo's world in Bevy: a heightfield terrain from a heightmap
-//! image with a firm and a loose soil region and a 15 degree ramp, and the
-//! four-wheel rover of [`RoverSpec`] driven by wheel torques, on wheel
-//! bodies or as its ray-cast twin ([`Vehicle`]). Shared by the `rover` and
+//! image with a firm and a loose soil region and a 15 degree ramp, and a
+//! rover driven by wheel torques ([`Vehicle`]): the six-wheel rocker-bogie
+//! of [`RockerBogieSpec`] with its corners steered, the four-wheel rover of
+//! [`RoverSpec`] skid steered, or that one's ray-cast twin. Shared by the `rover` and
 //! `soak` examples and the headless rover tests. Bevy is y up; the rover
 //! starts heading +x.
 
@@ -12,7 +13,10 @@ use bevy_terramech::{
     SoilWheelTelemetry, TerramechState, WheelControls,
 };
 use rapier_terramech::{ApplicationMode, RecordSettings, Regularization, WheelTelemetry};
+use testbed::rocker_bogie::{Linkage, PartKind, set_steering};
 use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
+
+pub use testbed::rocker_bogie::RockerBogieSpec;
 
 pub use testbed::rover::{RoverSpec, Vehicle, motor, motor_torque};
 pub use testbed::terrain::{
@@ -64,16 +68,72 @@ fn region_collider_and_mesh(
 #[derive(Component, Debug, Clone, Copy)]
 pub struct RoverChassis;
 
-/// Marks a rover wheel: 0 front-left, 1 front-right, 2 rear-left, 3 rear-right.
+/// Marks a rover wheel: for four wheels 0 front-left, 1 front-right, 2
+/// rear-left, 3 rear-right; for six 0 front-left, 1 front-right, 2
+/// middle-left, 3 middle-right, 4 rear-left, 5 rear-right ([`wheel_name`]).
 #[derive(Component, Debug, Clone, Copy)]
 pub struct RoverWheel(pub usize);
+
+/// The short name (FL, MR, ...) of wheel `index` of a rover of `count`
+/// wheels.
+pub fn wheel_name(count: usize, index: usize) -> &'static str {
+    let names: &[&str] = if count == 6 {
+        &["FL", "FR", "ML", "MR", "RL", "RR"]
+    } else {
+        &["FL", "FR", "RL", "RR"]
+    };
+    names.get(index).copied().unwrap_or("?")
+}
+
+/// A rocker-bogie part's body: what it is, and the anchors of its joints
+/// in its frame \[m\] (the demo draws the arms as beams to them).
+#[derive(Component, Debug, Clone)]
+pub struct RoverPart {
+    /// What it is.
+    pub kind: PartKind,
+    /// Its collider's shape, in the rover's frame (z up) about its origin.
+    pub shape: bevy_rapier3d::rapier::geometry::SharedShape,
+    /// Its joints' anchors in its body's frame \[m\].
+    pub anchors: Vec<Vec3>,
+}
+
+/// On a rocker-bogie wheel's body: the body it turns on (a knuckle or a
+/// bogie), which takes its motor's reaction.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct Hub(pub Entity);
+
+/// A rocker-bogie's steering joint: the corner it turns, 0 front-left, 1
+/// front-right, 2 rear-left, 3 rear-right.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct SteeringJoint(pub usize);
+
+/// The rocker-bogie's frame (x ahead, y left, z up) in Bevy's (y up, the
+/// rover's left along -z).
+fn rocker_bogie_frame() -> Quat {
+    Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2)
+}
+
+/// The total mass of `vehicle` \[kg\].
+pub fn vehicle_mass(vehicle: Vehicle) -> f32 {
+    match vehicle {
+        Vehicle::RockerBogie => RockerBogieSpec::default().mass,
+        Vehicle::FourWheel | Vehicle::Raycast => {
+            let spec = RoverSpec::default();
+            spec.chassis_mass + 4.0 * spec.wheel_mass
+        }
+    }
+}
 
 /// The driver's command.
 #[derive(Resource, Debug, Clone, Copy, Default, PartialEq)]
 pub struct Drive {
     /// Throttle in [-1, 1]: fraction of the [`motor`] torque, negative backwards.
     pub throttle: f32,
-    /// Skid steering in [-1, 1]: positive turns left (towards -z).
+    /// Steering in [-1, 1], positive left (towards -z): the rocker-bogie's
+    /// corner wheels turn for a curvature of `steer` over
+    /// [`testbed::rocker_bogie::MIN_TURN_RADIUS`]; the four-wheel rovers
+    /// skid steer, their left wheels' command less by `steer` and their
+    /// right wheels' more.
     pub steer: f32,
 }
 
@@ -198,7 +258,7 @@ impl Default for RoverSetup {
             heading: 0.0,
             model: ModelKind::WongReece,
             mode: ApplicationMode::Implicit,
-            vehicle: Vehicle::BodyWheels,
+            vehicle: Vehicle::default(),
             ruts: true,
         }
     }
@@ -247,7 +307,10 @@ pub fn spawn_rover(
     commands: &mut Commands,
     heightmap: &Heightmap,
     setup: &RoverSetup,
-) -> (Entity, [Entity; 4]) {
+) -> (Entity, Vec<Entity>) {
+    if setup.vehicle == Vehicle::RockerBogie {
+        return spawn_rocker_bogie(commands, heightmap, setup);
+    }
     let spec = RoverSpec::default();
     let rotation = Quat::from_rotation_y(setup.heading);
     let (hx, hz) = (0.5 * spec.wheelbase, 0.5 * spec.track);
@@ -262,7 +325,8 @@ pub fn spawn_rover(
         .fold(f32::NEG_INFINITY, f32::max);
     let base = Vec3::new(setup.start.x, ground, setup.start.y);
     if setup.vehicle == Vehicle::Raycast {
-        return spawn_raycast_rover(commands, &spec, base, rotation);
+        let (chassis, wheels) = spawn_raycast_rover(commands, &spec, base, rotation);
+        return (chassis, wheels.to_vec());
     }
     let axle_height = spec.wheel_radius;
     let chassis_offset = Vec3::new(0.0, axle_height + 0.1, 0.0);
@@ -319,7 +383,109 @@ pub fn spawn_rover(
             ))
             .id()
     });
-    (chassis, wheels)
+    (chassis, wheels.to_vec())
+}
+
+/// The rocker-bogie rover of [`RockerBogieSpec::default`], set down at rest
+/// with its highest wheel on the ground: the [`Linkage`]'s parts as bodies
+/// whose axes are Bevy's heading (the chassis' x ahead and y up, as the
+/// other rovers'), their colliders and joint frames turned from the
+/// rover's z-up frame onto them.
+fn spawn_rocker_bogie(
+    commands: &mut Commands,
+    heightmap: &Heightmap,
+    setup: &RoverSetup,
+) -> (Entity, Vec<Entity>) {
+    let spec = RockerBogieSpec::default();
+    let linkage = Linkage::of(&spec);
+    let (heading, frame) = (Quat::from_rotation_y(setup.heading), rocker_bogie_frame());
+    let offset = |at: Vec3| heading * frame * at;
+    let ground = linkage
+        .parts
+        .iter()
+        .filter(|p| matches!(p.kind, PartKind::Wheel(_)))
+        .map(|p| {
+            let under = offset(Vec3::new(p.at.x, p.at.y, 0.0));
+            heightmap.height_at(setup.start.x + under.x, setup.start.y + under.z)
+        })
+        .fold(f32::NEG_INFINITY, f32::max);
+    let base = Vec3::new(setup.start.x, ground, setup.start.y);
+    let mut anchors = vec![Vec::new(); linkage.parts.len()];
+    for link in &linkage.links {
+        anchors[link.parent].push(frame * link.joint.local_frame1.translation);
+        anchors[link.child].push(frame * link.joint.local_frame2.translation);
+    }
+    let entities: Vec<Entity> = linkage
+        .parts
+        .iter()
+        .zip(anchors)
+        .map(|(part, anchors)| {
+            let mut body = commands.spawn((
+                RigidBody::Dynamic,
+                Sleeping::disabled(),
+                Transform::from_translation(base + offset(part.at)).with_rotation(heading),
+                Visibility::default(),
+                ExternalForce::default(),
+                Velocity::default(),
+                RoverPart {
+                    kind: part.kind,
+                    shape: part.shape.clone(),
+                    anchors,
+                },
+            ));
+            let collider = (
+                Collider::from(part.shape.clone()),
+                ColliderMassProperties::Mass(part.mass),
+                Transform::from_rotation(frame),
+            );
+            match part.kind {
+                PartKind::Body => {
+                    body.insert(RoverChassis).with_child(collider);
+                }
+                PartKind::Wheel(k) => {
+                    body.insert(RoverWheel(k)).with_child((
+                        collider,
+                        Friction::coefficient(0.8),
+                        // The collider's frame is the rover's, whose axle
+                        // is y; in the body's it is -z.
+                        SoilWheel::from_collider()
+                            .with_axle(frame * Vec3::Y)
+                            .with_mode(setup.mode)
+                            .with_regularization(Regularization::ALL),
+                        RoverWheel(k),
+                    ));
+                }
+                PartKind::Arm | PartKind::Knuckle | PartKind::Differential => {
+                    body.with_child((collider, CollisionGroups::new(Group::NONE, Group::NONE)));
+                }
+            }
+            body.id()
+        })
+        .collect();
+    for link in &linkage.links {
+        let mut joint = link.joint;
+        for local in [&mut joint.local_frame1, &mut joint.local_frame2] {
+            *local = bevy_rapier3d::rapier::math::Pose::from_rotation(frame) * *local;
+        }
+        let mut child = commands.spawn((
+            ImpulseJoint::new(
+                entities[link.parent],
+                TypedJoint::GenericJoint(GenericJoint { raw: joint }),
+            ),
+            ChildOf(entities[link.child]),
+        ));
+        if let Some(corner) = link.steering {
+            child.insert(SteeringJoint(corner));
+        }
+    }
+    let wheels = linkage.wheels();
+    for (wheel, hub) in wheels {
+        commands.entity(entities[wheel]).insert(Hub(entities[hub]));
+    }
+    (
+        entities[0],
+        wheels.map(|(wheel, _)| entities[wheel]).to_vec(),
+    )
 }
 
 /// The ray-cast twin with its wheels touching `base`'s height on relaxed
@@ -399,10 +565,14 @@ pub fn place_raycast_wheels(
     }
 }
 
-/// The rover's bodies: the chassis and the wheel bodies (whose children
-/// carry the wheel colliders); a ray-cast twin's wheel visuals go with its
-/// chassis.
-pub type RoverBodies = Or<(With<RoverChassis>, (With<RoverWheel>, With<RigidBody>))>;
+/// The rover's bodies: the chassis, the wheel bodies (whose children carry
+/// the wheel colliders) and a rocker-bogie's parts; a ray-cast twin's wheel
+/// visuals go with its chassis.
+pub type RoverBodies = Or<(
+    With<RoverChassis>,
+    With<RoverPart>,
+    (With<RoverWheel>, With<RigidBody>),
+)>;
 
 /// Despawns the rover's bodies `rover`; a new rover is set down at
 /// `setup`'s start in the next fixed step (see [`PendingRover`]).
@@ -417,6 +587,9 @@ pub fn respawn_rover(
     pending.0 = true;
 }
 
+/// A four-wheel rover's wheel bodies (a rocker-bogie's have a [`Hub`]).
+type FourWheelBodies = (With<RigidBody>, Without<RoverChassis>, Without<Hub>);
+
 /// A wheel body's index, spin and applied force.
 type WheelBody = (
     &'static RoverWheel,
@@ -430,8 +603,11 @@ type WheelBody = (
 pub fn apply_drive(
     drive: Res<Drive>,
     mut chassis: Query<(&Transform, &Velocity, &mut ExternalForce), With<RoverChassis>>,
-    mut wheels: Query<WheelBody, (With<RigidBody>, Without<RoverChassis>)>,
+    mut wheels: Query<WheelBody, FourWheelBodies>,
 ) {
+    if wheels.is_empty() {
+        return;
+    }
     let Ok((transform, chassis_velocity, mut chassis_force)) = chassis.single_mut() else {
         return;
     };
@@ -450,6 +626,63 @@ pub fn apply_drive(
         total += torque;
     }
     chassis_force.torque = -axle * total;
+}
+
+/// The bodies a rocker-bogie's wheels turn on, and the rest of its parts.
+type HubBodies = (With<RoverPart>, Without<RoverWheel>);
+
+/// A rocker-bogie wheel's hub, spin and applied force.
+type HubWheel = (
+    &'static Hub,
+    &'static Transform,
+    &'static Velocity,
+    &'static mut ExternalForce,
+);
+
+/// Applies the [`Drive`] to a rocker-bogie: every wheel's torque about its
+/// axle through [`RockerBogieSpec::wheel_torque`] at its spin relative to
+/// its hub, the reaction on the hub; and the corners' steering towards the
+/// angles for the drive's steer ([`RockerBogieSpec::steering_for_command`])
+/// at the actuators' rate, written only when they change.
+pub fn apply_rocker_bogie_drive(
+    drive: Res<Drive>,
+    time: Res<Time>,
+    mut wheels: Query<HubWheel, With<RoverWheel>>,
+    mut hubs: Query<(&Velocity, &mut ExternalForce), HubBodies>,
+    mut steering: Query<(&SteeringJoint, &mut ImpulseJoint)>,
+) {
+    let spec = RockerBogieSpec::default();
+    for (_, mut force) in &mut hubs {
+        force.torque = Vec3::ZERO;
+    }
+    for (hub, transform, velocity, mut force) in &mut wheels {
+        let Ok((hub_velocity, mut hub_force)) = hubs.get_mut(hub.0) else {
+            continue;
+        };
+        let axle = transform.rotation * (rocker_bogie_frame() * Vec3::Y);
+        let torque = spec.wheel_torque(
+            drive.throttle,
+            (velocity.angular - hub_velocity.angular).dot(axle),
+        );
+        force.torque = axle * torque;
+        hub_force.torque -= axle * torque;
+    }
+    let angles = spec.steering_for_command(drive.steer);
+    for (corner, mut joint) in &mut steering {
+        let Some(&angle) = angles.get(corner.0) else {
+            continue;
+        };
+        let held = joint
+            .data
+            .as_ref()
+            .raw
+            .motor(JointAxis::AngX)
+            .map_or(0.0, |m| m.target_pos);
+        let next = spec.steer_towards(held, angle, time.delta_secs());
+        if next != held {
+            set_steering(&mut joint.data.as_mut().raw, next);
+        }
+    }
 }
 
 /// Applies the [`Drive`] to a ray-cast twin's wheels as [`apply_drive`]
@@ -566,7 +799,14 @@ pub fn add_rover_physics(app: &mut App, dt: f32) {
     .init_resource::<PendingRover>()
     .add_systems(
         FixedUpdate,
-        (set_down_rover, apply_drive, apply_raycast_drive).before(PhysicsSet::SyncBackend),
+        (
+            set_down_rover,
+            apply_drive,
+            apply_rocker_bogie_drive,
+            apply_raycast_drive,
+        )
+            .chain()
+            .before(PhysicsSet::SyncBackend),
     )
     .add_systems(FixedUpdate, measure.after(PhysicsSet::Writeback));
 }

@@ -46,6 +46,8 @@ pub struct RockerBogieSpec {
     pub clearance: f32,
     /// Each wheel's motor.
     pub motor: Actuation,
+    /// How fast a steering actuator turns its wheel \[rad/s\].
+    pub steering_rate: f32,
 }
 
 impl Default for RockerBogieSpec {
@@ -64,9 +66,70 @@ impl Default for RockerBogieSpec {
             // 15 degree ramp (the slope's pull is 2.3 kN, the six wheels'
             // 3.6 kN).
             motor: Actuation::new(150.0, 4.0, 6.0).expect("the motor law is valid"),
+            // The tightest turn's 39 degrees in half a second: snapped
+            // there at 1.5 m/s, the corner wheels met the clay at 35
+            // degrees of slip, and the load their side forces moved across
+            // the rover lifted wheels off the far side.
+            steering_rate: 1.5,
         }
     }
 }
+
+impl RockerBogieSpec {
+    /// The steering angles \[rad\] (front-left, front-right, rear-left,
+    /// rear-right, positive turning left) that turn the rover about a point
+    /// `radius` \[m\] to its left (negative: right) on the middle axle's
+    /// line, every wheel rolling along its circle; straight ahead for an
+    /// infinite radius.
+    pub fn steering_for(&self, radius: f32) -> [f32; 4] {
+        let layout = Layout::of(self);
+        let half_track = 0.5 * self.track;
+        let corners = [
+            (layout.x_wheels[0], half_track),
+            (layout.x_wheels[0], -half_track),
+            (layout.x_wheels[2], half_track),
+            (layout.x_wheels[2], -half_track),
+        ];
+        corners.map(|(x, y)| {
+            if radius.is_finite() {
+                ((x - layout.x_wheels[1]) / (radius - y)).atan()
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The steering angles for a driver's `steer` in [-1, 1] (positive
+    /// left): a turn of curvature `steer` / [`MIN_TURN_RADIUS`].
+    pub fn steering_for_command(&self, steer: f32) -> [f32; 4] {
+        let steer = steer.clamp(-1.0, 1.0);
+        self.steering_for(if steer == 0.0 {
+            f32::INFINITY
+        } else {
+            MIN_TURN_RADIUS / steer
+        })
+    }
+
+    /// A steering actuator's angle \[rad\] a step of `dt` \[s\] after it
+    /// held `held`, turning towards `target` at [`Self::steering_rate`].
+    pub fn steer_towards(&self, held: f32, target: f32, dt: f32) -> f32 {
+        let most = self.steering_rate * dt.max(0.0);
+        held + (target - held).clamp(-most, most)
+    }
+
+    /// A wheel's torque \[N m\] of the spec's motor commanded at
+    /// `throttle` in [-1, 1] (its sign the direction) at `spin` \[rad/s\]
+    /// relative to its hub.
+    pub fn wheel_torque(&self, throttle: f32, spin: f32) -> f32 {
+        let throttle = throttle.clamp(-1.0, 1.0);
+        throttle * self.motor.torque(f64::from(spin * throttle.signum())) as f32
+    }
+}
+
+/// The tightest turn [`RockerBogieSpec::steering_for_command`] steers,
+/// about a point on the middle axle's line \[m\]: the inner corner wheels
+/// turn 39 degrees and the inner middle wheel rolls on a 1.35 m circle.
+pub const MIN_TURN_RADIUS: f32 = 2.5;
 
 /// Each differential part's mass \[kg\].
 const SMALL_PART_MASS: f32 = 4.0;
@@ -127,9 +190,248 @@ impl Layout {
     }
 }
 
-fn knuckle_shape() -> ColliderBuilder {
-    let e = KNUCKLE_HALF_EXTENTS;
-    ColliderBuilder::cuboid(e.x, e.y, e.z)
+/// What a part of the rover is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PartKind {
+    /// The body, which carries the rest and meets what the rover runs into.
+    Body,
+    /// A rocker or a bogie.
+    Arm,
+    /// A corner wheel's steering knuckle.
+    Knuckle,
+    /// A wheel, with its index: front-left, front-right, middle-left,
+    /// middle-right, rear-left, rear-right.
+    Wheel(usize),
+    /// The differential's bar or one of its rods.
+    Differential,
+}
+
+/// One rigid part of the rover.
+#[derive(Debug, Clone)]
+pub struct Part {
+    /// What it is.
+    pub kind: PartKind,
+    /// Its origin in the rover's frame (x ahead, y left, z up, the wheels'
+    /// lowest points on z = 0) \[m\]; every part's axes are the rover's.
+    pub at: Vector,
+    /// Its collider's shape, about its origin.
+    pub shape: SharedShape,
+    /// Its mass \[kg\].
+    pub mass: f32,
+}
+
+impl Part {
+    /// Whether its collider meets other colliders: the wheels carry the
+    /// rover and the body meets what it runs into; the linkage's parts
+    /// collide with nothing.
+    pub fn collides(&self) -> bool {
+        matches!(self.kind, PartKind::Body | PartKind::Wheel(_))
+    }
+}
+
+/// A joint between two of the rover's parts, its frames in theirs.
+#[derive(Debug, Clone, Copy)]
+pub struct Link {
+    /// The index of the part it hangs from.
+    pub parent: usize,
+    /// The index of the part it holds.
+    pub child: usize,
+    /// The joint, contacts between the two disabled.
+    pub joint: GenericJoint,
+    /// The corner a steering joint turns: 0 front-left, 1 front-right, 2
+    /// rear-left, 3 rear-right.
+    pub steering: Option<usize>,
+}
+
+/// The rover's parts and joints, for any engine front-end to build: the
+/// body is part 0.
+#[derive(Debug, Clone)]
+pub struct Linkage {
+    /// The parts.
+    pub parts: Vec<Part>,
+    /// The joints.
+    pub links: Vec<Link>,
+}
+
+impl Linkage {
+    /// The rover of `spec`.
+    pub fn of(spec: &RockerBogieSpec) -> Self {
+        let layout = Layout::of(spec);
+        let mut parts = Vec::new();
+        let mut links = Vec::new();
+        let mut part = |kind: PartKind, at: Vector, shape: SharedShape, mass: f32| {
+            parts.push(Part {
+                kind,
+                at,
+                shape,
+                mass,
+            });
+            parts.len() - 1
+        };
+        let e = layout.half_extents;
+        let parts_mass = 6.0 * spec.wheel_mass
+            + 4.0 * spec.arm_mass
+            + 4.0 * KNUCKLE_MASS
+            + 3.0 * SMALL_PART_MASS;
+        let body = part(
+            PartKind::Body,
+            layout.body,
+            SharedShape::cuboid(e.x, e.y, e.z),
+            spec.mass - parts_mass,
+        );
+        let mut link = |parent: usize, child: usize, joint: GenericJoint, steering| {
+            links.push(Link {
+                parent,
+                child,
+                joint,
+                steering,
+            });
+        };
+        let revolute = |axis: Vector, anchor1: Vector, anchor2: Vector| {
+            RevoluteJointBuilder::new(axis)
+                .local_anchor1(anchor1)
+                .local_anchor2(anchor2)
+                .contacts_enabled(false)
+                .build()
+                .into()
+        };
+        let r = spec.wheel_radius;
+        let mut rockers = [body; 2];
+        for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
+            let y = |v: Vector| Vector::new(v.x, sign * v.y, v.z);
+            let rocker_at = y(layout.rocker);
+            let bogie_at = y(layout.bogie);
+            let hub = |row: usize| Vector::new(layout.x_wheels[row], sign * 0.5 * spec.track, r);
+            // Beams between the arm's joints: a rocker from its front
+            // wheel's knuckle to its bogie's pivot, a bogie from its
+            // middle wheel to its rear one.
+            let arm = |a: Vector, b: Vector, at: Vector| SharedShape::capsule(a - at, b - at, 0.06);
+            let rocker = part(
+                PartKind::Arm,
+                rocker_at,
+                arm(hub(0), bogie_at, rocker_at),
+                spec.arm_mass,
+            );
+            link(
+                body,
+                rocker,
+                revolute(Vector::Y, rocker_at - layout.body, Vector::ZERO),
+                None,
+            );
+            let bogie = part(
+                PartKind::Arm,
+                bogie_at,
+                arm(hub(1), hub(2), bogie_at),
+                spec.arm_mass,
+            );
+            link(
+                rocker,
+                bogie,
+                revolute(Vector::Y, bogie_at - rocker_at, Vector::ZERO),
+                None,
+            );
+            rockers[side] = rocker;
+            // Front on the rocker, middle and rear on the bogie.
+            for (row, (parent, parent_at)) in
+                [(rocker, rocker_at), (bogie, bogie_at), (bogie, bogie_at)]
+                    .into_iter()
+                    .enumerate()
+            {
+                let centre = Vector::new(layout.x_wheels[row], sign * 0.5 * spec.track, r);
+                let (hub, hub_at) = if row == 1 {
+                    (parent, parent_at)
+                } else {
+                    let e = KNUCKLE_HALF_EXTENTS;
+                    let knuckle = part(
+                        PartKind::Knuckle,
+                        centre,
+                        SharedShape::cuboid(e.x, e.y, e.z),
+                        KNUCKLE_MASS,
+                    );
+                    let mut steer = revolute(Vector::Z, centre - parent_at, Vector::ZERO);
+                    set_steering(&mut steer, 0.0);
+                    link(parent, knuckle, steer, Some(2 * (row / 2) + side));
+                    (knuckle, centre)
+                };
+                let wheel = part(
+                    PartKind::Wheel(2 * row + side),
+                    centre,
+                    SharedShape::cylinder(0.5 * spec.wheel_width, r),
+                    spec.wheel_mass,
+                );
+                link(
+                    hub,
+                    wheel,
+                    revolute(Vector::Y, centre - hub_at, Vector::ZERO),
+                    None,
+                );
+            }
+        }
+        // The differential: a bar across the top of the body, turning about
+        // the heading, its ends tied by rods to a point of each rocker ahead
+        // of its pivot, which rises and falls as the rocker pitches.
+        let bar = part(
+            PartKind::Differential,
+            layout.bar,
+            SharedShape::capsule_y(0.5 * spec.track - 0.45, 0.04),
+            SMALL_PART_MASS,
+        );
+        link(
+            body,
+            bar,
+            revolute(Vector::X, layout.bar - layout.body, Vector::ZERO),
+            None,
+        );
+        for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
+            let rocker_at = Vector::new(layout.rocker.x, sign * layout.rocker.y, layout.rocker.z);
+            let end = Vector::new(layout.bar.x, sign * layout.rocker.y, layout.bar.z);
+            let lower = Vector::new(layout.bar.x, sign * layout.rocker.y, layout.rocker.z);
+            let rod_at = 0.5 * (end + lower);
+            let half = 0.5 * (end.z - lower.z);
+            let rod = part(
+                PartKind::Differential,
+                rod_at,
+                SharedShape::capsule_z(half, 0.03),
+                SMALL_PART_MASS,
+            );
+            let spherical = |anchor1: Vector, anchor2: Vector| {
+                SphericalJointBuilder::new()
+                    .local_anchor1(anchor1)
+                    .local_anchor2(anchor2)
+                    .contacts_enabled(false)
+                    .build()
+                    .into()
+            };
+            link(bar, rod, spherical(end - layout.bar, end - rod_at), None);
+            link(
+                rockers[side],
+                rod,
+                spherical(lower - rocker_at, lower - rod_at),
+                None,
+            );
+        }
+        Self { parts, links }
+    }
+
+    /// Each wheel's part and the part it turns on (a knuckle or a bogie),
+    /// by wheel index.
+    pub fn wheels(&self) -> [(usize, usize); 6] {
+        let mut wheels = [(0, 0); 6];
+        for link in &self.links {
+            if let PartKind::Wheel(k) = self.parts[link.child].kind {
+                wheels[k] = (link.child, link.parent);
+            }
+        }
+        wheels
+    }
+}
+
+/// Sets a steering joint's position motor to hold `angle` \[rad\]
+/// (positive turns the wheel left).
+pub fn set_steering(joint: &mut GenericJoint, angle: f32) {
+    joint
+        .set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
+        .set_motor_position(JointAxis::AngX, angle, STEER_STIFFNESS, STEER_DAMPING);
 }
 
 /// A spawned rocker-bogie rover.
@@ -142,8 +444,9 @@ pub struct RockerBogie {
     pub wheel_bodies: [RigidBodyHandle; 6],
     /// The body each wheel turns on (a knuckle or a bogie), in that order.
     pub hubs: [RigidBodyHandle; 6],
-    /// The wheels in the plugin, in that order.
-    pub wheels: [WheelHandle; 6],
+    /// The wheels in the plugin, in that order; None in a world without
+    /// the plugin, where they roll on rigid contacts.
+    pub wheels: Option<[WheelHandle; 6]>,
     /// The steering joints: front-left, front-right, rear-left, rear-right.
     pub steering: [ImpulseJointHandle; 4],
     spec: RockerBogieSpec,
@@ -152,7 +455,7 @@ pub struct RockerBogie {
 impl RockerBogie {
     /// Spawns the rover with its wheels' lowest points on the plane z = 0
     /// of `pose`, heading along the pose's x; its wheels are soil wheels of
-    /// `world`'s plugin in `mode` with `regularization`.
+    /// `world`'s plugin, if it has one, in `mode` with `regularization`.
     pub fn spawn_in(
         world: &mut SoilWorld,
         spec: &RockerBogieSpec,
@@ -160,212 +463,73 @@ impl RockerBogie {
         mode: ApplicationMode,
         regularization: Regularization,
     ) -> Self {
-        let layout = Layout::of(spec);
+        let linkage = Linkage::of(spec);
         let physics = &mut world.physics;
-        let (bodies, colliders, joints) = (
-            &mut physics.bodies,
-            &mut physics.colliders,
-            &mut physics.impulse_joints,
-        );
-        let mut part = |at: Vector, collider: ColliderBuilder| {
-            let handle = bodies.insert(
+        let mut handles = Vec::with_capacity(linkage.parts.len());
+        for p in &linkage.parts {
+            let body = physics.bodies.insert(
                 RigidBodyBuilder::dynamic()
-                    .pose(pose * Pose::from_translation(at))
+                    .pose(pose * Pose::from_translation(p.at))
                     .can_sleep(false),
             );
-            (
-                handle,
-                colliders.insert_with_parent(collider, handle, bodies),
-            )
-        };
-        // The linkage's parts collide with nothing: the wheels carry the
-        // rover, the body meets what it runs into.
-        let ghost = |collider: ColliderBuilder, mass: f32| {
-            collider
-                .mass(mass)
-                .collision_groups(InteractionGroups::none())
-        };
-        let e = layout.half_extents;
-        let parts_mass = 6.0 * spec.wheel_mass
-            + 4.0 * spec.arm_mass
-            + 4.0 * KNUCKLE_MASS
-            + 3.0 * SMALL_PART_MASS;
-        let (body, _) = part(
-            layout.body,
-            ColliderBuilder::cuboid(e.x, e.y, e.z).mass(spec.mass - parts_mass),
-        );
-        let r = spec.wheel_radius;
-        let mut wheel_bodies = [body; 6];
-        let mut hubs = [body; 6];
-        let mut wheel_colliders = [ColliderHandle::invalid(); 6];
-        let mut steering = Vec::with_capacity(4);
-        let revolute = |axis: Vector, anchor1: Vector, anchor2: Vector| {
-            RevoluteJointBuilder::new(axis)
-                .local_anchor1(anchor1)
-                .local_anchor2(anchor2)
-                .contacts_enabled(false)
-        };
-        let mut rockers = [body; 2];
-        for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
-            let y = |v: Vector| Vector::new(v.x, sign * v.y, v.z);
-            let rocker_at = y(layout.rocker);
-            let bogie_at = y(layout.bogie);
-            let (rocker, _) = part(rocker_at, ghost(ColliderBuilder::ball(0.1), spec.arm_mass));
-            joints.insert(
-                body,
-                rocker,
-                revolute(Vector::Y, rocker_at - layout.body, Vector::ZERO),
+            let mut collider = ColliderBuilder::new(p.shape.clone()).mass(p.mass);
+            if !p.collides() {
+                collider = collider.collision_groups(InteractionGroups::none());
+            }
+            if matches!(p.kind, PartKind::Wheel(_)) {
+                collider = collider.friction(0.8);
+            }
+            let collider =
+                physics
+                    .colliders
+                    .insert_with_parent(collider, body, &mut physics.bodies);
+            handles.push((body, collider));
+        }
+        let mut steering = [ImpulseJointHandle::invalid(); 4];
+        for link in &linkage.links {
+            let joint = physics.impulse_joints.insert(
+                handles[link.parent].0,
+                handles[link.child].0,
+                link.joint,
                 true,
             );
-            let (bogie, _) = part(bogie_at, ghost(ColliderBuilder::ball(0.1), spec.arm_mass));
-            joints.insert(
-                rocker,
-                bogie,
-                revolute(Vector::Y, bogie_at - rocker_at, Vector::ZERO),
-                true,
-            );
-            rockers[side] = rocker;
-            // Front on the rocker, middle and rear on the bogie.
-            for (row, (parent, parent_at)) in
-                [(rocker, rocker_at), (bogie, bogie_at), (bogie, bogie_at)]
-                    .into_iter()
-                    .enumerate()
-            {
-                let centre = Vector::new(layout.x_wheels[row], sign * 0.5 * spec.track, r);
-                let hub = if row == 1 {
-                    parent
-                } else {
-                    let (knuckle, _) = part(centre, ghost(knuckle_shape(), KNUCKLE_MASS));
-                    let steer = revolute(Vector::Z, centre - parent_at, Vector::ZERO)
-                        .motor_model(MotorModel::ForceBased)
-                        .motor_position(0.0, STEER_STIFFNESS, STEER_DAMPING);
-                    steering.push((
-                        2 * (row / 2) + side,
-                        joints.insert(parent, knuckle, steer, true),
-                    ));
-                    knuckle
-                };
-                let hub_at = if row == 1 { parent_at } else { centre };
-                let (wheel, collider) = part(
-                    centre,
-                    ColliderBuilder::cylinder(0.5 * spec.wheel_width, r)
-                        .mass(spec.wheel_mass)
-                        .friction(0.8),
-                );
-                joints.insert(
-                    hub,
-                    wheel,
-                    revolute(Vector::Y, centre - hub_at, Vector::ZERO),
-                    true,
-                );
-                let k = 2 * row + side;
-                wheel_bodies[k] = wheel;
-                hubs[k] = hub;
-                wheel_colliders[k] = collider;
+            if let Some(corner) = link.steering {
+                steering[corner] = joint;
             }
         }
-        // The differential: a bar across the top of the body, turning about
-        // the heading, its ends tied by rods to a point of each rocker ahead
-        // of its pivot, which rises and falls as the rocker pitches.
-        let (bar, _) = part(
-            layout.bar,
-            ghost(
-                ColliderBuilder::capsule_y(0.5 * spec.track - 0.45, 0.04),
-                SMALL_PART_MASS,
-            ),
-        );
-        joints.insert(
-            body,
-            bar,
-            revolute(Vector::X, layout.bar - layout.body, Vector::ZERO),
-            true,
-        );
-        for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
-            let rocker_at = Vector::new(layout.rocker.x, sign * layout.rocker.y, layout.rocker.z);
-            let end = Vector::new(layout.bar.x, sign * layout.rocker.y, layout.bar.z);
-            let lower = Vector::new(layout.bar.x, sign * layout.rocker.y, layout.rocker.z);
-            let rod_at = 0.5 * (end + lower);
-            let half = 0.5 * (end.z - lower.z);
-            let (rod, _) = part(
-                rod_at,
-                ghost(ColliderBuilder::capsule_z(half, 0.03), SMALL_PART_MASS),
-            );
-            let spherical = |anchor1: Vector, anchor2: Vector| {
-                SphericalJointBuilder::new()
-                    .local_anchor1(anchor1)
-                    .local_anchor2(anchor2)
-                    .contacts_enabled(false)
-            };
-            joints.insert(bar, rod, spherical(end - layout.bar, end - rod_at), true);
-            joints.insert(
-                rockers[side],
-                rod,
-                spherical(lower - rocker_at, lower - rod_at),
-                true,
-            );
-        }
-        let plugin = world
-            .plugin
-            .as_mut()
-            .expect("the rover's world has the plugin");
-        let wheels = wheel_colliders.map(|collider| {
-            let wheel = WheelBuilder::new(collider, r, spec.wheel_width)
-                .axle(Vector::Y)
-                .mode(mode)
-                .regularization(regularization)
-                .build()
-                .expect("the rover's wheel parameters are valid");
-            plugin.wheels.insert(
-                wheel,
-                &mut world.physics.colliders,
-                &mut world.physics.bodies,
-            )
+        let ends = linkage.wheels();
+        let wheels = world.plugin.as_mut().map(|plugin| {
+            ends.map(|(wheel, _)| {
+                let wheel =
+                    WheelBuilder::new(handles[wheel].1, spec.wheel_radius, spec.wheel_width)
+                        .axle(Vector::Y)
+                        .mode(mode)
+                        .regularization(regularization)
+                        .build()
+                        .expect("the rover's wheel parameters are valid");
+                plugin.wheels.insert(
+                    wheel,
+                    &mut world.physics.colliders,
+                    &mut world.physics.bodies,
+                )
+            })
         });
-        steering.sort_by_key(|(k, _)| *k);
         Self {
-            body,
-            wheel_bodies,
-            hubs,
+            body: handles[0].0,
+            wheel_bodies: ends.map(|(wheel, _)| handles[wheel].0),
+            hubs: ends.map(|(_, hub)| handles[hub].0),
             wheels,
-            steering: std::array::from_fn(|k| steering[k].1),
+            steering,
             spec: *spec,
         }
     }
 
-    /// The steering angles \[rad\] (front-left, front-right, rear-left,
-    /// rear-right, positive turning left) that turn the rover about a point
-    /// `radius` \[m\] to its left (negative: right) on the middle axle's
-    /// line, every wheel rolling along its circle; straight ahead for an
-    /// infinite radius.
-    pub fn steering_for(&self, radius: f32) -> [f32; 4] {
-        let layout = Layout::of(&self.spec);
-        let half_track = 0.5 * self.spec.track;
-        let corners = [
-            (layout.x_wheels[0], half_track),
-            (layout.x_wheels[0], -half_track),
-            (layout.x_wheels[2], half_track),
-            (layout.x_wheels[2], -half_track),
-        ];
-        corners.map(|(x, y)| {
-            if radius.is_finite() {
-                ((x - layout.x_wheels[1]) / (radius - y)).atan()
-            } else {
-                0.0
-            }
-        })
-    }
-
     /// Sets the steering motors' targets to `angles` \[rad\], as
-    /// [`Self::steering_for`] orders them.
+    /// [`RockerBogieSpec::steering_for`] orders them.
     pub fn steer(&self, joints: &mut ImpulseJointSet, angles: [f32; 4]) {
         for (handle, angle) in self.steering.iter().zip(angles) {
             if let Some(joint) = joints.get_mut(*handle, true) {
-                joint.data.set_motor_position(
-                    JointAxis::AngX,
-                    angle,
-                    STEER_STIFFNESS,
-                    STEER_DAMPING,
-                );
+                set_steering(&mut joint.data, angle);
             }
         }
     }
@@ -374,7 +538,6 @@ impl RockerBogie {
     /// `throttle` in [-1, 1] (its sign the direction), at its spin relative
     /// to its hub.
     pub fn motor_torques(&self, bodies: &RigidBodySet, throttle: f32) -> [f32; 6] {
-        let throttle = throttle.clamp(-1.0, 1.0);
         std::array::from_fn(|k| {
             let (Some(wheel), Some(hub)) =
                 (bodies.get(self.wheel_bodies[k]), bodies.get(self.hubs[k]))
@@ -382,8 +545,8 @@ impl RockerBogie {
                 return 0.0;
             };
             let axle = wheel.position().rotation * Vector::Y;
-            let spin = (wheel.angvel() - hub.angvel()).dot(axle);
-            throttle * self.spec.motor.torque(f64::from(spin * throttle.signum())) as f32
+            self.spec
+                .wheel_torque(throttle, (wheel.angvel() - hub.angvel()).dot(axle))
         })
     }
 

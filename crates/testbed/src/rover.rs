@@ -292,15 +292,21 @@ impl RaycastTuning {
     }
 }
 
-/// A rover's wheels: bodies or ray-cast, for the examples' `--vehicle`.
+/// The examples' `--vehicle`: the demo's rovers.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Vehicle {
-    /// Wheel bodies on revolute joints, soil wheels of the plugin.
+    /// The six-wheel rocker-bogie rover of
+    /// [`RockerBogieSpec`](crate::rocker_bogie::RockerBogieSpec): wheel
+    /// bodies on its linkage, the corners steered.
     #[default]
-    #[value(name = "body")]
-    BodyWheels,
-    /// The ray-cast twin: one chassis body of the same total mass on four
-    /// ray-cast wheels of the same size, spin inertia and motors.
+    RockerBogie,
+    /// The four-wheel rover of [`RoverSpec`]: wheel bodies on revolute
+    /// joints to its chassis, skid steered.
+    #[value(name = "four-wheel", alias = "body")]
+    FourWheel,
+    /// The four-wheel rover's ray-cast twin: one chassis body of the same
+    /// total mass on four ray-cast wheels of the same size, spin inertia
+    /// and motors.
     Raycast,
 }
 

@@ -443,6 +443,9 @@ pub(crate) struct StepMemory {
     /// The direction it last travelled along its heading, +-1
     /// ([`rut::travel_sign`]).
     pub travel: f32,
+    /// The rut depth it stood on \[m\] (its soil's surface below the
+    /// collider's own), while it touched the soil.
+    pub floor: f32,
 }
 
 /// One Rapier step of a caller's step under the stepping strategy, from
@@ -533,6 +536,9 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         &contact.frame,
         travel,
         shape,
+        memory
+            .in_contact
+            .then_some((memory.floor, kinematics.u_forward * context.dt)),
     );
     let rut_depth = rut.map_or(0.0, |r| r.depth);
     // The soil's surface is the rut's floor: sinkage and what the soil
@@ -598,6 +604,7 @@ fn pre_step_wheel(wheel: &mut Wheel, context: &StepContext<'_>, world: WheelWorl
         sinkage: contact.frame.sinkage,
         yield_memory: rows.memory.shifted(rut_depth),
         travel,
+        floor: rut_depth,
     };
     wheel.rows = rows.rows;
     let law = rut.zip(

@@ -803,6 +803,7 @@ fn suspend(
         wheel.sinkage = None;
         wheel.held = None;
         wheel.normal_before = None;
+        wheel.floor_before = None;
         wheel.telemetry = RaycastWheelTelemetry {
             suspension_length: l_free,
             spin,
@@ -875,6 +876,7 @@ fn suspend(
             &frame,
             wheel.travel,
             shape,
+            wheel.floor_before.map(|floor| (floor, u_centre * h)),
         )?;
         Some(TouchRut {
             sample,
@@ -1241,6 +1243,7 @@ fn finish(
     let total_sinkage = sinkage + rut_depth;
     wheel.sinkage = soil.then_some(total_sinkage);
     wheel.normal_before = evaluation.map(|e| [e.soil.desired.normal.max(0.0) as f32, normal]);
+    wheel.floor_before = soil.then_some(rut_depth);
     if let Some(t) = rut {
         let half_width = 0.5 * wheel.geometry.width() as f32;
         let press = t

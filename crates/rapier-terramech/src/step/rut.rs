@@ -44,6 +44,7 @@ pub(crate) fn read(
     frame: &ContactFrame,
     travel: f32,
     shape: query::WheelShape,
+    floor: Option<(f32, f32)>,
 ) -> Option<RutSample> {
     let record = soils.record(frame.soil)?;
     let collider = colliders.get(frame.soil)?;
@@ -53,6 +54,7 @@ pub(crate) fn read(
         frame,
         travel,
         shape,
+        floor,
     )
 }
 
@@ -60,15 +62,27 @@ pub(crate) fn read(
 /// `frame.sinkage` \[m\] below the collider's own surface and travelling
 /// along `travel` (+-1) times the frame's forward, meets where its front
 /// arc enters the soil: the record's mean depth across the wheel at the
-/// contact point moved forward by r sin(theta_f). None when the record's
-/// plane has no direction of travel (a wheel on a face the record does
-/// not lie along).
+/// contact point moved forward by r sin(theta_f), and by at least a cell's
+/// diagonal. `floor` is the rut depth \[m\] the wheel stood on in its
+/// step before, if it touched the soil then, and how far it has travelled
+/// since \[m\]. None when the record's plane has no direction of travel (a
+/// wheel on a face the record does not lie along).
+///
+/// The wheel's own press covers the cell under its contact point, and on
+/// firm soil its front arc enters within that cell (8 mm ahead of it at
+/// 0.14 mm of sinkage under a 0.25 m wheel, in 5 cm cells): read there, a
+/// wheel met its own rut, sank into it, pressed it deeper and met that,
+/// until a rut 2 to 5 mm deep ran under every firm-ground wheel where the
+/// soil bears it at 0.14 mm, and the wheels behind bounced off its steps.
+/// A cell's diagonal ahead, the cell read has its centre ahead of the
+/// contact point, where no press of this wheel reaches.
 fn sample(
     record: &DeformationRecord,
     pose_ws: &Pose,
     frame: &ContactFrame,
     travel: f32,
     shape: query::WheelShape,
+    floor: Option<(f32, f32)>,
 ) -> Option<RutSample> {
     let radius = shape.radius;
     let to_local = pose_ws.inverse();
@@ -81,14 +95,31 @@ fn sample(
     let heading = [hx / length, hz / length];
     let point = up.plane(to_local.transform_point(frame.point_ws));
     let z = frame.sinkage.clamp(0.0, radius);
-    let entry = (z * (2.0 * radius - z)).sqrt();
+    let cell_size = record.settings().cell_size;
+    let entry = (z * (2.0 * radius - z))
+        .sqrt()
+        .max(std::f32::consts::SQRT_2 * cell_size);
     let front = [point[0] + heading[0] * entry, point[1] + heading[1] * entry];
     let across = [-heading[1], heading[0]];
+    let ahead = record.depth_across(front, across, shape.half_width);
+    // A floor deeper than the one the wheel stood on is a rut's edge its
+    // arc rolls over: the floor deepens to it over the arc's length. Taken
+    // at once, it left the wheel micrometres above or below the new floor
+    // on firm soil, bearing nothing: the wheel fell through a step under
+    // its whole load and landed millimetres deep, leaving a dip the wheels
+    // behind it fell into in turn. A shallower floor ahead meets the front
+    // arc at once.
+    let depth = match floor {
+        Some((stood_on, travelled)) if ahead > stood_on => {
+            stood_on + (ahead - stood_on) * (travelled.abs() / entry).min(1.0)
+        }
+        _ => ahead,
+    };
     Some(RutSample {
-        depth: record.depth_across(front, across, shape.half_width),
+        depth,
         point,
         heading,
-        cell_size: record.settings().cell_size,
+        cell_size,
     })
 }
 
