@@ -1,17 +1,22 @@
-//! A four-wheel rover on soft soil: drive it over a heightfield with firm
-//! ground, loose sand and a 15 degree ramp.
+//! A rover on soft soil: drive a six-wheel rocker-bogie (or the four-wheel
+//! rover, or its ray-cast twin) over a heightfield with firm ground, loose
+//! sand and a 15 degree ramp, each wheel's drawbar pull against slip
+//! plotted beside it.
 //!
 //! ```text
 //! cargo run --release --example rover                      # interactive
 //! cargo run --release --example rover -- --headless --seconds 40
-//! cargo run --release --example rover -- --headless --vehicle raycast
-//! cargo run --release --example rover -- --screenshot shot.png --frames 120
+//! cargo run --release --example rover -- --headless --vehicle four-wheel
+//! cargo run --release --example rover -- --screenshot shot.png --frames 160
 //! ```
 //!
-//! Keys: W/S or Up/Down throttle, A/D or Left/Right steer (skid steering),
-//! M cycles the soil model, E toggles implicit/explicit, V swaps the rover
-//! for its ray-cast twin and back, R resets. Drag with the left mouse
-//! button to orbit the camera, scroll to zoom.
+//! Keys: W/S or Up/Down throttle, A/D or Left/Right steer (the
+//! rocker-bogie's corner wheels; the four-wheel rovers skid steer), C
+//! cycles the soil under the rover through the presets, M cycles the soil
+//! model, E toggles implicit/explicit, V cycles the vehicles, R resets.
+//! Drag with the left mouse button to orbit the camera, scroll to zoom.
+//! The wheels are coloured by slip (grey at none, red at full), the contact
+//! patches by sinkage (green to red at a fifth of the radius).
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -21,24 +26,28 @@ use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy_rapier3d::prelude::Velocity;
+use bevy_rapier3d::rapier::geometry::SharedShape;
 use bevy_terramech::{
-    ModelKind, PatchColour, SoilCollider, SoilVehicleTelemetry, SoilWheel, SoilWheelTelemetry,
-    TerramechDebugPlugin, TerramechState,
+    ModelKind, PatchColour, SoilAsset, SoilCollider, SoilSource, SoilVehicleTelemetry, SoilWheel,
+    SoilWheelTelemetry, TerramechDebugPlugin, TerramechState,
 };
 use clap::Parser;
-use rapier_terramech::ApplicationMode;
+use rapier_terramech::{ApplicationMode, ReactionComponent};
+use rover_demo::plots::{OperatingPoint, PLOT_SIZE, SlipCurve};
 use rover_demo::*;
-use terramech::Decomposition;
+use terramech::{Decomposition, Preset};
+use testbed::rocker_bogie::PartKind;
 use testbed::{fail, parse_args};
 
 const PROGRAM: &str = "rover";
 const DT: f32 = 1.0 / 60.0;
 
-/// A four-wheel rover on soft soil (rapier-terramech in bevy_rapier3d).
+/// A rover on soft soil (rapier-terramech in bevy_rapier3d).
 ///
-/// Headless, it drives a scripted course (accelerate on firm ground, cross
-/// onto loose sand, climb the ramp, turn) at a fixed 60 Hz step without a
-/// window and prints one JSON line: distance_m, max_sinkage_m, mean_slip,
+/// Headless, it drives a scripted course (along the firm ground's bumps,
+/// onto the loose sand and across it, back onto the firm ground, up the
+/// ramp, left on the plateau) at a fixed 60 Hz step without a window and
+/// prints one JSON line: distance_m, max_sinkage_m, mean_slip,
 /// max_rut_depth_m and rut_area_m2 (the soils' records),
 /// all_wheels_on_ground_fraction (the steps on which every wheel touched
 /// the ground over all steps), finite, upright, steps. It exits 1 when the run went non-finite or the
@@ -56,14 +65,15 @@ struct Args {
     /// soil everywhere (the soils remember the rover's ruts by default).
     #[arg(long)]
     no_ruts: bool,
-    /// Render this many frames, save a screenshot to FILE.png and exit.
+    /// Drive the scripted course in the window, each frame a quarter of a
+    /// second of it, and save a screenshot to FILE.png after `--frames`.
     #[arg(long, value_name = "FILE.png")]
     screenshot: Option<PathBuf>,
     /// Frames before the screenshot, >= 1.
     #[arg(long, default_value_t = 120)]
     frames: u32,
-    /// The rover's wheels: bodies on joints, or its ray-cast twin (same
-    /// masses, wheels and motors).
+    /// The vehicle: the rocker-bogie rover, the four-wheel rover, or the
+    /// four-wheel rover's ray-cast twin (same masses, wheels and motors).
     #[arg(long, value_enum, default_value_t)]
     vehicle: Vehicle,
 }
@@ -197,15 +207,29 @@ fn chassis_pose(transform: &Transform) -> (Vec2, f32) {
     )
 }
 
-/// The course's next command for the chassis in `app`.
-fn script(app: &mut App, course: &mut Course, vehicle: Vehicle) -> Drive {
-    let mut chassis = app
-        .world_mut()
-        .query_filtered::<&Transform, With<RoverChassis>>();
-    chassis.single(app.world()).map_or(Drive::default(), |t| {
+/// Drives the [`Course`] each physics step: its command for the chassis as
+/// the step starts.
+fn drive_course(
+    mut course: ResMut<Course>,
+    setup: Res<RoverSetup>,
+    chassis: Query<&Transform, With<RoverChassis>>,
+    mut drive: ResMut<Drive>,
+) {
+    if let Ok(t) = chassis.single() {
         let (position, heading) = chassis_pose(t);
-        course.drive(vehicle, position, heading)
-    })
+        *drive = course.drive(setup.vehicle, position, heading);
+    }
+}
+
+/// Adds the course's driver to `app`'s physics steps.
+fn add_course(app: &mut App) {
+    app.init_resource::<Course>().add_systems(
+        FixedUpdate,
+        drive_course
+            .before(apply_drive)
+            .before(apply_rocker_bogie_drive)
+            .before(apply_raycast_drive),
+    );
 }
 
 fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
@@ -213,11 +237,9 @@ fn headless(setup: RoverSetup, heightmap: Heightmap, seconds: f32) -> ExitCode {
         eprintln!("{PROGRAM}: the soil assets did not load");
         return ExitCode::from(1);
     };
+    add_course(&mut app);
     let steps = (seconds / DT).round() as u64;
-    let mut course = Course::default();
     for _ in 0..steps {
-        let drive = script(&mut app, &mut course, setup.vehicle);
-        *app.world_mut().resource_mut::<Drive>() = drive;
         app.update();
     }
     let m = *app.world().resource::<Metrics>();
@@ -282,21 +304,17 @@ fn interactive(
         ..WindowPlugin::default()
     }))
     .add_plugins(TerramechDebugPlugin {
-        // On soil that remembers, the patches show where the ruts spare
-        // the wheels compaction.
-        patch_colour: if setup.ruts {
-            PatchColour::Compaction
-        } else {
-            PatchColour::Plain
-        },
+        patch_colour: PatchColour::Sinkage,
         ..TerramechDebugPlugin::default()
     })
     .insert_resource(setup)
     .insert_resource(Terrain(heightmap))
     .insert_resource(Orbit {
-        yaw: -2.4,
-        pitch: 0.35,
-        distance: 12.0,
+        // From the rover's left and a little behind: its rockers and
+        // bogies side on.
+        yaw: -1.9,
+        pitch: 0.3,
+        distance: 8.0,
     })
     .insert_resource(ClearColor(Color::srgb(0.55, 0.7, 0.85)))
     .add_systems(Startup, spawn_scene)
@@ -310,17 +328,26 @@ fn interactive(
             attach_rover_meshes,
             place_raycast_wheels,
             draw_ruts,
+            colour_wheels,
+            update_plots,
+            cycle_soil,
         ),
     )
     .init_resource::<RutTiles>();
     add_rover_physics(&mut app, DT);
     if let Some(path) = screenshot {
-        app.insert_resource(ScreenshotPlan {
+        // The course, a quarter of a second of it per frame whatever the
+        // machine renders at: the screenshot shows the same run every time.
+        app.insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
+            std::time::Duration::from_millis(250),
+        ))
+        .insert_resource(ScreenshotPlan {
             path,
             frames,
             taken: false,
         })
         .add_systems(Update, take_screenshot);
+        add_course(&mut app);
     }
     match app.run() {
         AppExit::Success => ExitCode::SUCCESS,
@@ -328,15 +355,18 @@ fn interactive(
     }
 }
 
-/// Lights, camera, HUD, and the terrain with meshes coloured by soil.
+/// Lights, camera, HUD, the wheels' plots, and the terrain with meshes
+/// coloured by soil.
 fn spawn_scene(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
+    mut images: ResMut<Assets<Image>>,
     heightmap: Res<Terrain>,
     asset_server: Res<AssetServer>,
     setup: Res<RoverSetup>,
 ) {
+    spawn_plots(&mut commands, &mut images);
     commands.spawn((
         DirectionalLight {
             illuminance: 12_000.0,
@@ -378,7 +408,305 @@ fn spawn_scene(
                 perceptual_roughness: 0.95,
                 ..StandardMaterial::default()
             })),
+            SoilCycle::default(),
         ));
+    }
+}
+
+/// The wheels' plots: an image per wheel in a grid at the window's
+/// bottom right, and the curves drawn in them.
+#[derive(Resource)]
+struct Plots {
+    images: Vec<Handle<Image>>,
+    nodes: Vec<Entity>,
+    curves: Vec<SlipCurve>,
+    /// The wheel whose curve is looked at first for recomputing, in turn.
+    next: usize,
+}
+
+/// The most wheels a rover has.
+const MOST_WHEELS: usize = 6;
+
+fn spawn_plots(commands: &mut Commands, images: &mut Assets<Image>) {
+    let (w, h) = PLOT_SIZE;
+    let mut handles = Vec::with_capacity(MOST_WHEELS);
+    let mut nodes = Vec::with_capacity(MOST_WHEELS);
+    let grid = commands
+        .spawn(Node {
+            position_type: PositionType::Absolute,
+            right: Val::Px(8.0),
+            bottom: Val::Px(8.0),
+            display: Display::Grid,
+            grid_template_columns: vec![RepeatedGridTrack::px(2, w as f32)],
+            column_gap: Val::Px(4.0),
+            row_gap: Val::Px(4.0),
+            ..Node::default()
+        })
+        .id();
+    for _ in 0..MOST_WHEELS {
+        let image = images.add(Image::new_fill(
+            bevy::render::render_resource::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            bevy::render::render_resource::TextureDimension::D2,
+            &[255, 255, 255, 255],
+            bevy::render::render_resource::TextureFormat::Rgba8UnormSrgb,
+            bevy::asset::RenderAssetUsages::default(),
+        ));
+        let node = commands
+            .spawn((
+                ImageNode::new(image.clone()),
+                Node {
+                    width: Val::Px(w as f32),
+                    height: Val::Px(h as f32),
+                    ..Node::default()
+                },
+                ChildOf(grid),
+            ))
+            .id();
+        handles.push(image);
+        nodes.push(node);
+    }
+    commands.insert_resource(Plots {
+        images: handles,
+        nodes,
+        curves: vec![SlipCurve::default(); MOST_WHEELS],
+        next: 0,
+    });
+}
+
+/// The rover's wheels: wheel bodies' colliders, or a ray-cast vehicle's.
+#[derive(bevy::ecs::system::SystemParam)]
+struct RoverWheels<'w, 's> {
+    state: Res<'w, TerramechState>,
+    bodies: Query<'w, 's, (Entity, &'static RoverWheel, &'static SoilWheelTelemetry)>,
+    vehicles: Query<'w, 's, (Entity, &'static SoilVehicleTelemetry)>,
+}
+
+impl RoverWheels<'_, '_> {
+    /// Every wheel's telemetry and geometry, by wheel index.
+    fn wheels(&self) -> Vec<(rapier_terramech::WheelTelemetry, terramech::Wheel)> {
+        let plugin = &self.state.plugin;
+        let mut wheels: Vec<_> = self
+            .bodies
+            .iter()
+            .filter_map(|(entity, index, t)| {
+                let wheel = self
+                    .state
+                    .wheel(entity)
+                    .and_then(|h| plugin.wheels.get(h))?;
+                Some((index.0, (t.0, *wheel.geometry())))
+            })
+            .collect();
+        for (entity, telemetry) in &self.vehicles {
+            let Some(vehicle) = self
+                .state
+                .vehicle(entity)
+                .and_then(|h| plugin.vehicles.get(h))
+            else {
+                continue;
+            };
+            wheels.extend(
+                vehicle
+                    .wheels
+                    .iter()
+                    .zip(&telemetry.0)
+                    .map(|(wheel, t)| (t.wheel, *wheel.geometry()))
+                    .enumerate(),
+            );
+        }
+        wheels.sort_by_key(|(index, _)| *index);
+        wheels.into_iter().map(|(_, w)| w).collect()
+    }
+
+    /// Every wheel's operating point on its soil, by wheel index: None off
+    /// the soil.
+    fn operating_points(&self) -> Vec<Option<OperatingPoint>> {
+        self.wheels()
+            .iter()
+            .map(|(t, wheel)| {
+                let model = *self.state.plugin.soils.get(t.soil?)?;
+                let applied = |c: ReactionComponent| f64::from(t.component(c).applied);
+                t.in_contact.then_some(OperatingPoint {
+                    model,
+                    wheel: *wheel,
+                    load: applied(ReactionComponent::Normal),
+                    slip: f64::from(t.slip),
+                    pull: applied(ReactionComponent::Traction)
+                        - applied(ReactionComponent::Compaction),
+                })
+            })
+            .collect()
+    }
+}
+
+/// Redraws each wheel's plot: its steady-state curve (one recomputed per
+/// frame at most, where the soil or the load band changed) and where it
+/// is on it now.
+fn update_plots(
+    mut plots: ResMut<Plots>,
+    mut images: ResMut<Assets<Image>>,
+    mut nodes: Query<&mut Node>,
+    wheels: RoverWheels,
+) {
+    let points = wheels.operating_points();
+    let plots = &mut *plots;
+    // One curve a frame, the wheels taking turns.
+    let stale = (0..points.len())
+        .map(|k| (plots.next + k) % points.len())
+        .find(|&k| points[k].is_some_and(|p| plots.curves[k].is_stale(&p)));
+    if let Some(k) = stale {
+        if let Some(p) = &points[k] {
+            plots.curves[k].compute(p);
+        }
+        plots.next = k + 1;
+    }
+    for (k, curve) in plots.curves.iter_mut().enumerate() {
+        let point = points.get(k).copied().flatten();
+        if let Ok(mut node) = nodes.get_mut(plots.nodes[k]) {
+            node.display = if k < points.len() {
+                Display::Flex
+            } else {
+                Display::None
+            };
+        }
+        if k >= points.len() {
+            continue;
+        }
+        let (w, h) = PLOT_SIZE;
+        let mut rgb = vec![0u8; 3 * (w * h) as usize];
+        let name = wheel_name(points.len(), k);
+        if let Err(e) = curve.draw(name, point.as_ref(), &mut rgb) {
+            warn!("{e}");
+            continue;
+        }
+        if let Some(mut image) = images.get_mut(&plots.images[k]) {
+            image.data = Some(
+                rgb.chunks_exact(3)
+                    .flat_map(|p| [p[0], p[1], p[2], 255])
+                    .collect(),
+            );
+        }
+    }
+}
+
+/// A wheel's mesh, by the wheel's index.
+#[derive(Component, Debug, Clone, Copy)]
+struct WheelVisual(usize);
+
+/// Colours each wheel by its slip: grey at none (or off the soil), red at
+/// full slip either way.
+fn colour_wheels(
+    wheels: RoverWheels,
+    visuals: Query<(&WheelVisual, &MeshMaterial3d<StandardMaterial>)>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
+    let points = wheels.operating_points();
+    for (visual, material) in &visuals {
+        let share = points
+            .get(visual.0)
+            .copied()
+            .flatten()
+            .map_or(0.0, |p| p.slip.abs().min(1.0) as f32);
+        if let Some(mut m) = materials.get_mut(&material.0) {
+            m.base_color = LinearRgba::from(Color::srgb(0.3, 0.3, 0.33))
+                .mix(&LinearRgba::from(Color::srgb(0.9, 0.1, 0.05)), share)
+                .into();
+        }
+    }
+}
+
+/// A soil collider's place in the C key's cycle: its own soil (the asset
+/// it was loaded from) or one of the presets.
+#[derive(Component, Debug, Default)]
+struct SoilCycle {
+    /// The soil as spawned; None while a preset is in place of it.
+    own: Option<SoilSource>,
+    /// The preset in use, an index into [`Preset::ALL`].
+    preset: Option<usize>,
+}
+
+/// C: the soil under the rover (the soil its first wheel on the ground
+/// touches) becomes the next preset that has the model in use, or its own
+/// soil again after the last. Its ruts stay.
+fn cycle_soil(
+    keys: Res<ButtonInput<KeyCode>>,
+    wheels: RoverWheels,
+    mut soils: Query<(
+        &bevy_rapier3d::prelude::RapierColliderHandle,
+        &mut SoilCollider,
+        &mut SoilCycle,
+    )>,
+) {
+    if !keys.just_pressed(KeyCode::KeyC) {
+        return;
+    }
+    let Some(under) = wheels
+        .wheels()
+        .iter()
+        .find_map(|(t, _)| t.soil.filter(|_| t.in_contact))
+    else {
+        return;
+    };
+    for (handle, mut soil, mut cycle) in &mut soils {
+        if handle.0 != under {
+            continue;
+        }
+        let has_model = |preset: &Preset| {
+            let soil_of = preset.soil();
+            match soil.model {
+                ModelKind::WongReece => soil_of.wong_reece.is_some(),
+                ModelKind::ConeIndex(_) => soil_of.cone_index.is_some(),
+            }
+        };
+        let from = cycle.preset.map_or(0, |k| k + 1);
+        let next = (from..Preset::ALL.len()).find(|&k| has_model(&Preset::ALL[k]));
+        match next {
+            Some(k) => {
+                let preset = Box::new(Preset::ALL[k].soil());
+                let own = std::mem::replace(&mut soil.source, SoilSource::Value(preset));
+                if cycle.preset.is_none() {
+                    cycle.own = Some(own);
+                }
+                cycle.preset = Some(k);
+            }
+            None => {
+                if let Some(own) = cycle.own.take() {
+                    soil.source = own;
+                }
+                cycle.preset = None;
+            }
+        }
+    }
+}
+
+/// The soil colliders' names.
+#[derive(bevy::ecs::system::SystemParam)]
+struct SoilNames<'w, 's> {
+    soils: Query<
+        'w,
+        's,
+        (
+            &'static bevy_rapier3d::prelude::RapierColliderHandle,
+            &'static SoilCollider,
+        ),
+    >,
+    assets: Res<'w, Assets<SoilAsset>>,
+}
+
+impl SoilNames<'_, '_> {
+    /// The name of the soil collider `handle` has now.
+    fn name(&self, handle: bevy_rapier3d::rapier::prelude::ColliderHandle) -> Option<String> {
+        let (_, soil) = self.soils.iter().find(|(h, _)| h.0 == handle)?;
+        Some(match &soil.source {
+            SoilSource::Value(s) => s.name.clone(),
+            SoilSource::Asset(asset) => self
+                .assets
+                .get(asset)
+                .map_or_else(|| "loading".to_owned(), |a| a.0.name.clone()),
+        })
     }
 }
 
@@ -504,13 +832,54 @@ fn track_mesh(
 /// visual.
 type NewWheel = Or<(Added<SoilWheel>, Added<RaycastWheelAngle>)>;
 
-/// Gives the rover's chassis and wheels meshes when they are spawned.
+/// A wheel's material, its own: [`colour_wheels`] tints it by slip.
+fn wheel_material(materials: &mut Assets<StandardMaterial>) -> MeshMaterial3d<StandardMaterial> {
+    MeshMaterial3d(materials.add(StandardMaterial {
+        base_color: Color::srgb(0.3, 0.3, 0.33),
+        ..StandardMaterial::default()
+    }))
+}
+
+/// A mesh of `shape` (a rocker-bogie part's, in the rover's frame) and
+/// where it sits in that frame; None for a shape the demo does not draw.
+fn shape_mesh(shape: &SharedShape) -> Option<(Mesh, Transform)> {
+    if let Some(c) = shape.as_cuboid() {
+        let h = c.half_extents;
+        return Some((
+            Cuboid::new(2.0 * h.x, 2.0 * h.y, 2.0 * h.z).into(),
+            Transform::default(),
+        ));
+    }
+    if let Some(c) = shape.as_cylinder() {
+        return Some((
+            Cylinder::new(c.radius, 2.0 * c.half_height).into(),
+            Transform::default(),
+        ));
+    }
+    if let Some(c) = shape.as_capsule() {
+        let (a, b) = (c.segment.a, c.segment.b);
+        let along = (b - a).normalize_or(Vec3::Y);
+        return Some((
+            Capsule3d::new(c.radius, a.distance(b)).into(),
+            Transform::from_translation(0.5 * (a + b))
+                .with_rotation(Quat::from_rotation_arc(Vec3::Y, along)),
+        ));
+    }
+    shape
+        .as_ball()
+        .map(|b| (Sphere::new(b.radius).into(), Transform::default()))
+}
+
+/// Gives the rover's chassis and wheels meshes when they are spawned: the
+/// four-wheel rover's box and wheels, the rocker-bogie's parts as their
+/// shapes (turned from the rover's frame onto the body's).
 fn attach_rover_meshes(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    chassis: Query<Entity, Added<RoverChassis>>,
-    wheels: Query<Entity, NewWheel>,
+    chassis: Query<Entity, (Added<RoverChassis>, Without<RoverPart>)>,
+    wheels: Query<(Entity, &RoverWheel), NewWheel>,
+    parts: Query<(Entity, &RoverPart), Added<RoverPart>>,
 ) {
     let spec = RoverSpec::default();
     for entity in &chassis {
@@ -523,28 +892,52 @@ fn attach_rover_meshes(
             })),
         ));
     }
-    for entity in &wheels {
+    for (entity, index) in &wheels {
+        // A rocker-bogie's wheels are drawn as its parts.
+        if parts.contains(entity) {
+            continue;
+        }
         commands.entity(entity).insert((
             Mesh3d(meshes.add(Cylinder::new(spec.wheel_radius, spec.wheel_width))),
-            MeshMaterial3d(materials.add(StandardMaterial {
-                base_color: Color::srgb(0.12, 0.12, 0.14),
-                ..StandardMaterial::default()
-            })),
+            wheel_material(&mut materials),
+            WheelVisual(index.0),
         ));
+    }
+    for (entity, part) in &parts {
+        let Some((mesh, at)) = shape_mesh(&part.shape) else {
+            continue;
+        };
+        let mut visual = commands.spawn((
+            Mesh3d(meshes.add(mesh)),
+            Transform::from_rotation(rocker_bogie_frame()) * at,
+            ChildOf(entity),
+        ));
+        match part.kind {
+            PartKind::Wheel(k) => {
+                visual.insert((wheel_material(&mut materials), WheelVisual(k)));
+            }
+            kind => {
+                visual.insert(MeshMaterial3d(materials.add(StandardMaterial {
+                    base_color: match kind {
+                        PartKind::Body => Color::srgb(0.92, 0.9, 0.85),
+                        PartKind::Arm => Color::srgb(0.75, 0.55, 0.2),
+                        _ => Color::srgb(0.35, 0.35, 0.38),
+                    },
+                    metallic: 0.3,
+                    ..StandardMaterial::default()
+                })));
+            }
+        }
     }
 }
 
 fn keyboard(
     keys: Res<ButtonInput<KeyCode>>,
     mut drive: ResMut<Drive>,
-    plan: Option<Res<ScreenshotPlan>>,
+    course: Option<Res<Course>>,
 ) {
-    if plan.is_some() {
-        // A screenshot run drives straight ahead so the rover is in motion.
-        *drive = Drive {
-            throttle: 0.6,
-            steer: 0.0,
-        };
+    // A screenshot run drives the course.
+    if course.is_some() {
         return;
     }
     let pressed = |a: KeyCode, b: KeyCode| keys.pressed(a) || keys.pressed(b);
@@ -631,8 +1024,8 @@ fn hud(
     drive: Res<Drive>,
     pending: Res<PendingRover>,
     chassis: Query<(&Velocity, &Transform), With<RoverChassis>>,
-    wheels: Query<(&RoverWheel, &SoilWheelTelemetry)>,
-    vehicles: Query<&SoilVehicleTelemetry>,
+    wheels: RoverWheels,
+    soils: SoilNames,
     mut text: Query<&mut Text, With<Hud>>,
 ) {
     let Ok(mut text) = text.single_mut() else {
@@ -664,17 +1057,10 @@ fn hud(
             ""
         },
     );
-    s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil\n");
-    let mut rows: Vec<(usize, &rapier_terramech::WheelTelemetry)> =
-        wheels.iter().map(|(w, t)| (w.0, &t.0)).collect();
-    rows.extend(
-        vehicles
-            .iter()
-            .flat_map(|v| v.0.iter().map(|t| &t.wheel).enumerate()),
-    );
-    rows.sort_by_key(|(w, _)| *w);
+    s.push_str("wheel   slip   sinkage    F_n      F_t      F_c    soil [C cycles it]\n");
+    let rows = wheels.wheels();
     let count = rows.len();
-    for (w, t) in rows {
+    for (w, (t, _)) in rows.iter().enumerate() {
         let name = wheel_name(count, w);
         let c = &t.components;
         s.push_str(&format!(
@@ -684,10 +1070,16 @@ fn hud(
             c[0].applied,
             c[1].applied,
             c[2].applied,
-            if t.in_contact { "on soil" } else { "-" }
+            if t.in_contact {
+                t.soil.and_then(|h| soils.name(h)).unwrap_or_default()
+            } else {
+                "-".to_owned()
+            }
         ));
     }
-    s.push_str("W/S throttle  A/D steer  drag to orbit, scroll to zoom");
+    s.push_str(
+        "W/S throttle  A/D steer  drag to orbit, scroll to zoom\nwheels by slip (grey 0, red 1), patches by sinkage (green 0, red r/5)",
+    );
     text.0 = s;
 }
 

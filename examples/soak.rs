@@ -49,7 +49,7 @@ struct Args {
     /// Seed of the random commands.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// The rover's wheels: bodies on joints, or its ray-cast twin.
+    /// The vehicle, as the rover demo's `--vehicle`.
     #[arg(long, value_enum, default_value_t)]
     vehicle: Vehicle,
     /// Let the soils remember the rover's ruts (the demo's records).
@@ -151,14 +151,13 @@ fn main() -> ExitCode {
         }
     }
     let m = *app.world().resource::<Metrics>();
-    let spec = RoverSpec::default();
     let world = app.world_mut();
     let gravity = world
         .query::<&bevy_rapier3d::prelude::RapierConfiguration>()
         .iter(world)
         .next()
         .map_or(0.0, |c| c.gravity.length());
-    let weight = (spec.chassis_mass + 4.0 * spec.wheel_mass) * gravity;
+    let weight = vehicle_mass(args.vehicle) * gravity;
     let sane = m.finite && m.max_normal <= NORMAL_LIMIT_WEIGHTS * weight;
     let (rut_depth, rut_area, record_bytes) =
         ruts(world.resource::<bevy_terramech::TerramechState>());

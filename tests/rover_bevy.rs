@@ -216,10 +216,11 @@ fn drives_from_the_firm_ground_onto_the_sand_and_keeps_going() {
     }
 }
 
-/// Full left steer at half throttle: the rocker-bogie's corner wheels turn
-/// within a fifth of a second of the command, and the rover turns left
-/// on the curvature they are set for (within 15% once the turn is
-/// established, on the firm clay over the bumps).
+/// Full left steer at half throttle: the rocker-bogie's corner wheels
+/// start turning in the first step and reach the angles the steer sets
+/// at the actuators' rate, and the rover turns left on the curvature they
+/// are set for (within 15% once the turn is established, on the firm clay
+/// over the bumps).
 #[test]
 fn the_rocker_bogie_steers_at_once() {
     let spec = RockerBogieSpec::default();
@@ -234,38 +235,43 @@ fn the_rocker_bogie_steers_at_once() {
         steer: 1.0,
     };
     let target = spec.steering_for_command(1.0);
+    let widest = target.iter().fold(0.0f32, |m, a| m.max(a.abs()));
     let (mut yaw, mut last, mut travelled, mut previous) = (0.0f32, Vec3::X, 0.0f32, None);
-    for step in 0..(8.0 / DT) as usize {
+    for step in 1..=(8.0 / DT) as usize {
         app.update();
         let world = app.world_mut();
         let chassis = *world
             .query_filtered::<&Transform, With<RoverChassis>>()
             .single(world)
             .unwrap();
-        if step == (0.2 / DT) as usize {
-            // The front-left knuckle's angle to the chassis about its up axis.
-            let mut knuckles = world.query::<(&RoverPart, &Transform)>();
-            let angles: Vec<f32> = knuckles
-                .iter(world)
-                .filter(|(p, _)| p.kind == testbed::rocker_bogie::PartKind::Knuckle)
-                .map(|(_, t)| {
-                    let forward = chassis.rotation.inverse() * (t.rotation * Vec3::X);
-                    (-forward.z).atan2(forward.x).abs()
-                })
-                .collect();
-            println!("knuckle angles {angles:?}, set {target:?}");
-            assert_eq!(angles.len(), 4);
-            for (angle, set) in angles.iter().zip(target.iter().map(|a| a.abs()).cycle()) {
-                let _ = set;
+        // The knuckles' angles to the chassis about its up axis.
+        let mut knuckles = world.query::<(&RoverPart, &Transform)>();
+        let mut angles: Vec<f32> = knuckles
+            .iter(world)
+            .filter(|(p, _)| p.kind == testbed::rocker_bogie::PartKind::Knuckle)
+            .map(|(_, t)| {
+                let forward = chassis.rotation.inverse() * (t.rotation * Vec3::X);
+                (-forward.z).atan2(forward.x).abs()
+            })
+            .collect();
+        angles.sort_by(f32::total_cmp);
+        let mut set: Vec<f32> = target.iter().map(|a| a.abs()).collect();
+        set.sort_by(f32::total_cmp);
+        let t = step as f32 * DT;
+        if step == 3 {
+            println!("after {t} s: knuckles at {angles:?}");
+            assert!(angles.iter().all(|a| *a > 0.5 * spec.steering_rate * DT));
+        }
+        if (t - widest / spec.steering_rate - 0.3).abs() < 0.5 * DT {
+            println!("after {t} s: knuckles at {angles:?}, set {set:?}");
+            for (angle, set) in angles.iter().zip(&set) {
                 assert!(
-                    target
-                        .iter()
-                        .any(|t| (angle - t.abs()).abs() < 0.1 * t.abs()),
-                    "a knuckle at {angle} rad of {target:?}"
+                    (angle - set).abs() < 0.1 * set,
+                    "a knuckle at {angle} rad of {set}"
                 );
             }
         }
-        if step as f32 * DT > 3.0 {
+        if t > 3.0 {
             let heading = chassis.rotation * Vec3::X;
             yaw += (last.x * heading.z - last.z * heading.x).atan2(last.dot(heading));
             if let Some(p) = previous {

@@ -12,7 +12,7 @@ fn run(args: &[&str]) -> Output {
 #[test]
 fn headless_course_prints_its_json_line() {
     let mut distances = Vec::new();
-    for vehicle in ["body", "raycast"] {
+    for vehicle in ["rocker-bogie", "four-wheel", "raycast"] {
         let out = run(&["--headless", "--seconds", "12", "--vehicle", vehicle]);
         assert!(
             out.status.success(),
@@ -42,9 +42,9 @@ fn headless_course_prints_its_json_line() {
         assert_eq!(json["upright"], true, "{vehicle}");
         distances.push(json["distance_m"].as_f64().unwrap());
     }
-    // The ray-cast twin has the rover's masses, wheels and motors: it drives
-    // the same course about as far.
-    let [body, raycast] = distances[..] else {
+    // The ray-cast twin has the four-wheel rover's masses, wheels and
+    // motors: it drives the same course about as far.
+    let [_, body, raycast] = distances[..] else {
         unreachable!()
     };
     assert!(
@@ -89,12 +89,19 @@ fn bad_flags_exit_2() {
 /// width along the distance driven. With `--no-ruts` they keep none.
 #[test]
 fn the_json_line_reports_the_tracks() {
-    let out = run(&["--headless", "--seconds", "8", "--no-ruts"]);
+    let out = run(&[
+        "--headless",
+        "--seconds",
+        "8",
+        "--no-ruts",
+        "--vehicle",
+        "four-wheel",
+    ]);
     assert!(out.status.success());
     let json = common::last_json_line(&out);
     assert_eq!(json["rut_area_m2"], 0.0, "{json:?}");
     assert_eq!(json["max_rut_depth_m"], 0.0, "{json:?}");
-    let out = run(&["--headless", "--seconds", "8"]);
+    let out = run(&["--headless", "--seconds", "8", "--vehicle", "four-wheel"]);
     assert!(
         out.status.success(),
         "{}",

@@ -7,7 +7,7 @@ mod common;
 
 #[test]
 fn three_minutes_of_random_driving_stay_finite() {
-    for vehicle in ["body", "raycast"] {
+    for vehicle in ["rocker-bogie", "four-wheel", "raycast"] {
         three_minutes_of(vehicle);
     }
 }

@@ -34,11 +34,18 @@ pub enum PatchColour {
     /// [`COMPACTION_RED`] (a wheel in a rut meets less than one on virgin
     /// soil).
     Compaction,
+    /// By the sinkage per wheel radius: green at 0, through yellow, red
+    /// from [`SINKAGE_RED`].
+    Sinkage,
 }
 
 /// The compaction per normal force \[-\] [`PatchColour::Compaction`] draws
 /// red: about what the demo rover's wheels meet on virgin loose sand.
 pub const COMPACTION_RED: f32 = 0.3;
+
+/// The sinkage per wheel radius \[-\] [`PatchColour::Sinkage`] draws red:
+/// a wheel a fifth of its radius deep.
+pub const SINKAGE_RED: f32 = 0.2;
 
 impl Default for TerramechDebugPlugin {
     fn default() -> Self {
@@ -68,12 +75,16 @@ impl Plugin for TerramechDebugPlugin {
 fn draw_contacts(
     mut gizmos: Gizmos,
     style: Res<DebugStyle>,
-    wheels: Query<&SoilWheelTelemetry>,
+    wheels: Query<(Entity, &SoilWheelTelemetry)>,
     vehicles: Query<(Entity, &SoilVehicleTelemetry)>,
     state: Res<TerramechState>,
 ) {
-    for t in &wheels {
-        draw_contact(&mut gizmos, &t.0, &style);
+    for (entity, t) in &wheels {
+        let radius = state
+            .wheel(entity)
+            .and_then(|h| state.plugin.wheels.get(h))
+            .map_or(f32::NAN, |w| w.radius());
+        draw_contact(&mut gizmos, &t.0, radius, &style);
     }
     for (entity, telemetry) in &vehicles {
         let Some(vehicle) = state
@@ -99,13 +110,14 @@ fn draw_contacts(
                     );
                 }
             }
-            draw_contact(&mut gizmos, &t.wheel, &style);
+            draw_contact(&mut gizmos, &t.wheel, radius, &style);
         }
     }
 }
 
-/// One wheel's patch, sinkage and force arrows, if it touches soil.
-fn draw_contact(gizmos: &mut Gizmos, t: &WheelTelemetry, style: &DebugStyle) {
+/// One wheel's patch, sinkage and force arrows, if it touches soil; the
+/// wheel's radius is `radius` \[m\].
+fn draw_contact(gizmos: &mut Gizmos, t: &WheelTelemetry, radius: f32, style: &DebugStyle) {
     if !t.in_contact {
         return;
     }
@@ -116,7 +128,7 @@ fn draw_contact(gizmos: &mut Gizmos, t: &WheelTelemetry, style: &DebugStyle) {
     gizmos.circle(
         Isometry3d::new(surface, orientation),
         0.1 + t.sinkage,
-        patch_colour(t, style.patch_colour),
+        patch_colour(t, radius, style.patch_colour),
     );
     let metres_per_newton = style.metres_per_newton;
     gizmos.line(point, surface, Color::srgb(1.0, 0.9, 0.1));
@@ -128,20 +140,29 @@ fn draw_contact(gizmos: &mut Gizmos, t: &WheelTelemetry, style: &DebugStyle) {
     }
 }
 
-/// The patch's colour under `colour`.
-fn patch_colour(t: &WheelTelemetry, colour: PatchColour) -> Color {
+/// Green at 0, through yellow at half, red from 1 of `share`.
+fn green_to_red(share: f32) -> Color {
+    let share = if share.is_finite() {
+        share.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    Color::srgb((2.0 * share).min(1.0), (2.0 - 2.0 * share).min(1.0), 0.1)
+}
+
+/// The patch's colour under `colour`, for a wheel of `radius` \[m\].
+fn patch_colour(t: &WheelTelemetry, radius: f32, colour: PatchColour) -> Color {
     match colour {
         PatchColour::Plain => Color::srgb(0.9, 0.6, 0.2),
+        PatchColour::Sinkage => green_to_red(t.sinkage / radius / SINKAGE_RED),
         PatchColour::Compaction => {
             let normal = t.component(ReactionComponent::Normal).applied;
             let compaction = t.component(ReactionComponent::Compaction).applied.abs();
-            let share = if normal > 0.0 {
-                (compaction / normal / COMPACTION_RED).min(1.0)
+            green_to_red(if normal > 0.0 {
+                compaction / normal / COMPACTION_RED
             } else {
                 0.0
-            };
-            // Green to yellow over the first half, yellow to red over the second.
-            Color::srgb((2.0 * share).min(1.0), (2.0 - 2.0 * share).min(1.0), 0.1)
+            })
         }
     }
 }
@@ -196,11 +217,30 @@ mod tests {
         t.components[ReactionComponent::Normal as usize].applied = 1000.0;
         let colour = |c: f32, t: &mut WheelTelemetry| {
             t.components[ReactionComponent::Compaction as usize].applied = c;
-            patch_colour(t, PatchColour::Compaction).to_srgba()
+            patch_colour(t, 0.3, PatchColour::Compaction).to_srgba()
         };
         let none = colour(0.0, &mut t);
         assert_eq!((none.red, none.green), (0.0, 1.0));
         let full = colour(-1000.0 * COMPACTION_RED, &mut t);
         assert_eq!((full.red, full.green), (1.0, 0.0));
+    }
+
+    /// A wheel on the surface is green, one SINKAGE_RED of its radius deep
+    /// red, half that yellow; an unknown radius draws green, not NaN.
+    #[test]
+    fn the_patch_reddens_with_sinkage_per_radius() {
+        let at = |sinkage: f32, radius: f32| {
+            let t = WheelTelemetry {
+                sinkage,
+                ..WheelTelemetry::default()
+            };
+            patch_colour(&t, radius, PatchColour::Sinkage).to_srgba()
+        };
+        let (none, half, full) = (at(0.0, 0.25), at(0.025, 0.25), at(0.05, 0.25));
+        assert_eq!((none.red, none.green), (0.0, 1.0));
+        assert_eq!((half.red, half.green), (1.0, 1.0));
+        assert_eq!((full.red, full.green), (1.0, 0.0));
+        let unknown = at(0.05, f32::NAN);
+        assert_eq!((unknown.red, unknown.green), (0.0, 1.0));
     }
 }

@@ -75,7 +75,7 @@ pub use components::{
     ModelKind, SoilCollider, SoilSource, SoilVehicle, SoilVehicleControls, SoilVehicleTelemetry,
     SoilWheel, SoilWheelTelemetry, WheelControls,
 };
-pub use debug::{COMPACTION_RED, PatchColour, TerramechDebugPlugin};
+pub use debug::{COMPACTION_RED, PatchColour, SINKAGE_RED, TerramechDebugPlugin};
 pub use hooks::BevyTerramechHooks;
 pub use plugin::{
     TerramechPlugin, TerramechSetup, TerramechSetupError, TerramechState, TerramechSystems,

@@ -263,8 +263,13 @@ impl DeformationRecord {
         (tile, within)
     }
 
-    /// The mean rut depth \[m\] across a wheel's width at local `point`,
-    /// the wheel's axle along `across` (local (x, z), unit).
+    /// The rut depth \[m\] a wheel's width at local `point` rests on, the
+    /// wheel's axle along `across` (local (x, z), unit): the shallowest of
+    /// three samples across it, since a rigid wheel is carried by the
+    /// highest floor under it. Their mean put a wheel half over another's
+    /// rut (a rover's wheels in a turn, each off the track of the one
+    /// ahead) into a rut under its whole width, where its part on the
+    /// shallower floor still bore it, and the wheel lost the soil.
     pub(crate) fn depth_across(&self, point: [f32; 2], across: [f32; 2], half_width: f32) -> f32 {
         // The three cells are mostly in one tile: one lookup.
         let mut last: Option<([i32; 2], Option<&Tile>)> = None;
@@ -283,7 +288,7 @@ impl DeformationRecord {
             };
             tile.map_or(0.0, |t| t.depth[within])
         };
-        (at(-0.5) + at(0.0) + at(0.5)) / 3.0
+        at(-0.5).min(at(0.0)).min(at(0.5))
     }
 
     /// Applies one step's presses: each cell whose centre a press swept

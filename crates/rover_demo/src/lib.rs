@@ -16,6 +16,8 @@ use rapier_terramech::{ApplicationMode, RecordSettings, Regularization, WheelTel
 use testbed::rocker_bogie::{Linkage, PartKind, set_steering};
 use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
 
+pub mod plots;
+
 pub use testbed::rocker_bogie::RockerBogieSpec;
 
 pub use testbed::rover::{RoverSpec, Vehicle, motor, motor_torque};
@@ -85,16 +87,15 @@ pub fn wheel_name(count: usize, index: usize) -> &'static str {
     names.get(index).copied().unwrap_or("?")
 }
 
-/// A rocker-bogie part's body: what it is, and the anchors of its joints
-/// in its frame \[m\] (the demo draws the arms as beams to them).
+/// A rocker-bogie part's body: what it is and its shape, for the demo's
+/// meshes.
 #[derive(Component, Debug, Clone)]
 pub struct RoverPart {
     /// What it is.
     pub kind: PartKind,
-    /// Its collider's shape, in the rover's frame (z up) about its origin.
+    /// Its collider's shape, in the rover's frame (z up) about its origin;
+    /// [`rocker_bogie_frame`] turns that frame onto the body's.
     pub shape: bevy_rapier3d::rapier::geometry::SharedShape,
-    /// Its joints' anchors in its body's frame \[m\].
-    pub anchors: Vec<Vec3>,
 }
 
 /// On a rocker-bogie wheel's body: the body it turns on (a knuckle or a
@@ -109,7 +110,7 @@ pub struct SteeringJoint(pub usize);
 
 /// The rocker-bogie's frame (x ahead, y left, z up) in Bevy's (y up, the
 /// rover's left along -z).
-fn rocker_bogie_frame() -> Quat {
+pub fn rocker_bogie_frame() -> Quat {
     Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2)
 }
 
@@ -410,16 +411,10 @@ fn spawn_rocker_bogie(
         })
         .fold(f32::NEG_INFINITY, f32::max);
     let base = Vec3::new(setup.start.x, ground, setup.start.y);
-    let mut anchors = vec![Vec::new(); linkage.parts.len()];
-    for link in &linkage.links {
-        anchors[link.parent].push(frame * link.joint.local_frame1.translation);
-        anchors[link.child].push(frame * link.joint.local_frame2.translation);
-    }
     let entities: Vec<Entity> = linkage
         .parts
         .iter()
-        .zip(anchors)
-        .map(|(part, anchors)| {
+        .map(|part| {
             let mut body = commands.spawn((
                 RigidBody::Dynamic,
                 Sleeping::disabled(),
@@ -430,7 +425,6 @@ fn spawn_rocker_bogie(
                 RoverPart {
                     kind: part.kind,
                     shape: part.shape.clone(),
-                    anchors,
                 },
             ));
             let collider = (

@@ -85,6 +85,21 @@ pub fn write_png(
     Ok(())
 }
 
+/// Draws `panel` on white into `rgb`, an RGB8 image of `width` x `height`
+/// pixels, row by row (the demo's live plots).
+pub fn draw_rgb(rgb: &mut [u8], (width, height): (u32, u32), panel: &Panel) -> Result<(), String> {
+    register_font();
+    let err = |e: &dyn std::fmt::Display| format!("plot '{}': {e}", panel.title);
+    if rgb.len() != 3 * width as usize * height as usize {
+        return Err(err(&"the buffer is not width x height RGB pixels"));
+    }
+    let root = BitMapBackend::with_buffer(rgb, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    draw_panel(&root, panel).map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
 /// The range covering `values` with a margin, never empty.
 fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = values

@@ -61,7 +61,7 @@ pub(crate) fn read(
 /// The rut a wheel of `shape` on `frame`,
 /// `frame.sinkage` \[m\] below the collider's own surface and travelling
 /// along `travel` (+-1) times the frame's forward, meets where its front
-/// arc enters the soil: the record's mean depth across the wheel at the
+/// arc enters the soil: the record's shallowest depth across the wheel at the
 /// contact point moved forward by r sin(theta_f), and by at least a cell's
 /// diagonal. `floor` is the rut depth \[m\] the wheel stood on in its
 /// step before, if it touched the soil then, and how far it has travelled
