@@ -87,7 +87,7 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
 /// wheel on half of them; in the sand every wheel of either sinks in.
 #[test]
 fn every_wheel_stays_on_the_ground_over_the_bumps() {
-    for (soil, y) in [("firm", 15.0), ("firm10", 10.0), ("loose", -15.0)] {
+    for (soil, y) in [("firm", 15.0), ("firm", 10.0), ("loose", -15.0)] {
         let (rocker_bogie, four_wheel) = fractions_on_ground(-60.0, y);
         println!("{soil}: rocker-bogie {rocker_bogie:.3}, four-wheel {four_wheel:.3}");
         assert!(

@@ -11,7 +11,7 @@ fn run(args: &[&str]) -> Output {
 
 #[test]
 fn headless_course_prints_its_json_line() {
-    let mut distances = Vec::new();
+    let (mut distances, mut fractions) = (Vec::new(), Vec::new());
     for vehicle in ["rocker-bogie", "four-wheel", "raycast"] {
         let out = run(&["--headless", "--seconds", "12", "--vehicle", vehicle]);
         assert!(
@@ -41,7 +41,17 @@ fn headless_course_prints_its_json_line() {
         assert_eq!(json["finite"], true, "{vehicle}");
         assert_eq!(json["upright"], true, "{vehicle}");
         distances.push(json["distance_m"].as_f64().unwrap());
+        fractions.push(on_ground);
     }
+    // The rocker-bogie's linkage keeps its wheels down where the
+    // four-wheel rover, jointed straight to its chassis, lifts them (12 s,
+    // one run: 0.942 against 0.454); a regression bound, short of the 0.95
+    // the demo aims at (see the README's Limits).
+    let [rocker_bogie, four_wheel, _] = fractions[..] else {
+        unreachable!()
+    };
+    assert!(rocker_bogie > 0.92, "rocker-bogie {rocker_bogie}");
+    assert!(four_wheel < 0.8, "four-wheel {four_wheel}");
     // The ray-cast twin has the four-wheel rover's masses, wheels and
     // motors: it drives the same course about as far.
     let [_, body, raycast] = distances[..] else {

@@ -271,13 +271,10 @@ impl DeformationRecord {
     /// ahead) into a rut under its whole width, where its part on the
     /// shallower floor still bore it, and the wheel lost the soil.
     pub(crate) fn depth_across(&self, point: [f32; 2], across: [f32; 2], half_width: f32) -> f32 {
-        // The three cells are mostly in one tile: one lookup.
+        // The cells are mostly in one tile: one lookup.
         let mut last: Option<([i32; 2], Option<&Tile>)> = None;
-        let mut at = |t: f32| {
-            let (key, within) = self.locate(
-                point[0] + across[0] * t * half_width,
-                point[1] + across[1] * t * half_width,
-            );
+        let mut depth = |cell: [i32; 2]| {
+            let (key, within) = self.locate_cell(cell);
             let tile = match last {
                 Some((k, tile)) if k == key => tile,
                 _ => {
@@ -287,6 +284,19 @@ impl DeformationRecord {
                 }
             };
             tile.map_or(0.0, |t| t.depth[within])
+        };
+        let c = self.settings.cell_size;
+        let mut at = |t: f32| {
+            let (x, z) = (
+                point[0] + across[0] * t * half_width,
+                point[1] + across[1] * t * half_width,
+            );
+            // Bilinear between the four cell centres around the point.
+            let [i, k] = self.cell_of([x - 0.5 * c, z - 0.5 * c]);
+            let (u, v) = (x / c - 0.5 - i as f32, z / c - 0.5 - k as f32);
+            let (d00, d10) = (depth([i, k]), depth([i + 1, k]));
+            let (d01, d11) = (depth([i, k + 1]), depth([i + 1, k + 1]));
+            (d00 * (1.0 - u) + d10 * u) * (1.0 - v) + (d01 * (1.0 - u) + d11 * u) * v
         };
         at(-0.5).min(at(0.0)).min(at(0.5))
     }
@@ -524,6 +534,31 @@ mod tests {
             half_width: 0.1,
             depth,
         }
+    }
+
+    /// Across a wheel's width the record gives the shallowest of its three
+    /// samples; along it, each sample runs linearly between cell centres.
+    #[test]
+    fn a_wheel_rests_on_the_highest_floor_under_it() {
+        let mut record = DeformationRecord::new(RecordSettings::default()).unwrap();
+        // A rut 2 mm deep in the cells of z in [0, 0.1] and x in [0.9, 1.0].
+        record.apply(&[Press {
+            point: [0.999, 0.05],
+            heading: [1.0, 0.0],
+            length: 0.1,
+            half_width: 0.05,
+            depth: 0.002,
+        }]);
+        let axle = [0.0, 1.0];
+        // A wheel 0.08 m wide centred on z = 0.05: all three samples in it.
+        assert_eq!(record.depth_across([0.95, 0.05], axle, 0.04), 0.002);
+        // 0.2 m wide centred on z = 0: its side at z = -0.05 is on virgin
+        // soil, though its middle is over the rut's edge.
+        assert_eq!(record.depth_across([0.95, 0.0], axle, 0.1), 0.0);
+        // Along x, halfway from the rut's last cell centre (0.975) to the
+        // next (1.025): half its depth.
+        let half = record.depth_across([1.0, 0.05], axle, 0.0);
+        assert!((half - 0.001).abs() < 1e-9, "{half}");
     }
 
     #[test]

@@ -1,13 +1,15 @@
-//! A six-wheel rocker-bogie rover in plain Rapier (z up, heading +x), built
-//! as NASA's Mars rovers are: on each side a rocker on a revolute joint to
-//! the body carries the front wheel and, at its rear end, a bogie on a
-//! revolute joint that carries the middle and the rear wheel; a
-//! differential bar across the top of the body, on a revolute joint about
-//! the heading, is tied by a rod to each rocker, so that when one rocker
-//! pitches up the other pitches down and the body takes their mean. The
-//! four corner wheels steer on knuckles held by position motors; all six
-//! are driven. No springs: every wheel follows the ground through the
-//! linkage alone.
+//! A six-wheel rocker-bogie rover, described once ([`Linkage`]: its parts
+//! and joints in its z-up frame, heading +x) and built in plain Rapier by
+//! [`RockerBogie::spawn_in`] or by any other front end (the demo's Bevy
+//! one). It is built as NASA's Mars rovers are: on each side a rocker on a
+//! revolute joint to the body carries the front wheel and, at its rear
+//! end, a bogie on a revolute joint that carries the middle and the rear
+//! wheel; a differential bar across the top of the body, on a revolute
+//! joint about the heading, is tied by a rod to each rocker, so that when
+//! one rocker pitches up the other pitches down and the body takes their
+//! mean. The four corner wheels steer on knuckles held by position motors;
+//! all six are driven. No springs: every wheel follows the ground through
+//! the linkage alone.
 
 use rapier_terramech::{ApplicationMode, Regularization, WheelBuilder, WheelHandle};
 use rapier3d::prelude::*;

@@ -98,7 +98,7 @@ fn sample(
     let cell_size = record.settings().cell_size;
     let entry = (z * (2.0 * radius - z))
         .sqrt()
-        .max(std::f32::consts::SQRT_2 * cell_size);
+        .max(2.0 * std::f32::consts::SQRT_2 * cell_size);
     let front = [point[0] + heading[0] * entry, point[1] + heading[1] * entry];
     let across = [-heading[1], heading[0]];
     let ahead = record.depth_across(front, across, shape.half_width);
@@ -143,5 +143,88 @@ impl RutSample {
             half_width,
             depth: law.plastic_sinkage(f64::from(sinkage), 0.0) as f32,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::RecordSettings;
+
+    const CELL: f32 = 0.05;
+    const SHAPE: query::WheelShape = query::WheelShape {
+        radius: 0.25,
+        half_width: 0.2,
+    };
+
+    /// A record (y up, 5 cm cells) with a rut `depth` \[m\] deep swept
+    /// back from x = `to` over `length` \[m\], 0.6 m wide about z = 0.
+    fn record_with(depth: f32, to: f32, length: f32) -> DeformationRecord {
+        let mut record = DeformationRecord::new(RecordSettings::default()).unwrap();
+        record.apply(&[Press {
+            point: [to, 0.0],
+            heading: [1.0, 0.0],
+            length,
+            half_width: 0.3,
+            depth,
+        }]);
+        record
+    }
+
+    /// A wheel heading +x at x `x` on z = 0, `sinkage` \[m\] deep.
+    fn frame_at(x: f32, sinkage: f32) -> ContactFrame {
+        ContactFrame {
+            soil: ColliderHandle::invalid(),
+            sinkage,
+            normal_ws: Vector::Y,
+            forward_ws: Vector::X,
+            lateral_ws: Vector::Y.cross(Vector::X),
+            point_ws: Vector::new(x, 0.0, 0.0),
+        }
+    }
+
+    fn depth(record: &DeformationRecord, x: f32, sinkage: f32, floor: Option<(f32, f32)>) -> f32 {
+        sample(
+            record,
+            &Pose::IDENTITY,
+            &frame_at(x, sinkage),
+            1.0,
+            SHAPE,
+            floor,
+        )
+        .unwrap()
+        .depth
+    }
+
+    /// On firm soil (0.14 mm: the front arc enters 8 mm ahead, within the
+    /// cell under the contact point) the wheel does not read the rut its
+    /// own press left there and behind it.
+    #[test]
+    fn a_wheel_never_reads_its_own_press() {
+        let own = record_with(0.002, 1.0, CELL);
+        assert_eq!(depth(&own, 1.0, 0.00014, None), 0.0);
+        // The same rut a few cells ahead is read.
+        let ahead = record_with(0.002, 1.5, 0.45);
+        assert_eq!(depth(&ahead, 1.0, 0.00014, None), 0.002);
+    }
+
+    /// Rolling onto a deeper rut, the floor it stood on deepens to the rut
+    /// ahead in proportion to the distance travelled over the reading's
+    /// lead (two cell diagonals here, more than the arc's entry), and
+    /// reaches it once the wheel has travelled that far; a shallower floor
+    /// ahead is met at once.
+    #[test]
+    fn a_deeper_floor_is_reached_over_the_arc() {
+        let record = record_with(0.002, 2.0, 0.95);
+        let (x, sinkage) = (1.0, 0.0005);
+        let lead = 2.0 * std::f32::consts::SQRT_2 * CELL;
+        assert!(((2.0 * SHAPE.radius * sinkage).sqrt()) < lead);
+        assert_eq!(depth(&record, x, sinkage, None), 0.002);
+        let travelled = 0.006;
+        let expected = 0.002 * travelled / lead;
+        let got = depth(&record, x, sinkage, Some((0.0, travelled)));
+        assert!((got - expected).abs() < 1e-6 * 0.002, "{got} {expected}");
+        assert_eq!(depth(&record, x, sinkage, Some((0.0, 2.0 * lead))), 0.002);
+        assert_eq!(depth(&record, x, sinkage, Some((0.003, travelled))), 0.002);
     }
 }
