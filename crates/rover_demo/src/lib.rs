@@ -1,10 +1,10 @@
 //! The rover demo's world in Bevy: a heightfield terrain from a heightmap
 //! image with a firm and a loose soil region and a 15 degree ramp, and a
 //! rover driven by wheel torques ([`Vehicle`]): the six-wheel rocker-bogie
-//! of [`RockerBogieSpec`] with its corners steered, the four-wheel rover of
-//! [`RoverSpec`] skid steered, or that one's ray-cast twin. Shared by the `rover` and
-//! `soak` examples and the headless rover tests. Bevy is y up; the rover
-//! starts heading +x.
+//! of [`RockerBogieSpec`] with its corners steered, the four-wheel rover
+//! of [`RoverSpec`] skid steered, or that one's ray-cast twin. Shared by
+//! the `rover` and `soak` examples and the headless rover tests. Bevy is y
+//! up; the rover starts heading +x.
 
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
@@ -128,7 +128,9 @@ pub fn vehicle_mass(vehicle: Vehicle) -> f32 {
 /// The driver's command.
 #[derive(Resource, Debug, Clone, Copy, Default, PartialEq)]
 pub struct Drive {
-    /// Throttle in [-1, 1]: fraction of the [`motor`] torque, negative backwards.
+    /// Throttle in [-1, 1]: fraction of each wheel's motor torque (the
+    /// four-wheel rovers' [`motor`], the rocker-bogie's
+    /// [`RockerBogieSpec::motor`]), negative backwards.
     pub throttle: f32,
     /// Steering in [-1, 1], positive left (towards -z): the rocker-bogie's
     /// corner wheels turn for a curvature of `steer` over
