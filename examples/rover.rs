@@ -427,6 +427,9 @@ struct Plots {
 /// The most wheels a rover has.
 const MOST_WHEELS: usize = 6;
 
+/// The plots are redrawn every this many frames.
+const PLOT_EVERY: u32 = 6;
+
 fn spawn_plots(commands: &mut Commands, images: &mut Assets<Image>) {
     let (w, h) = PLOT_SIZE;
     let mut handles = Vec::with_capacity(MOST_WHEELS);
@@ -550,7 +553,16 @@ fn update_plots(
     mut images: ResMut<Assets<Image>>,
     mut nodes: Query<&mut Node>,
     wheels: RoverWheels,
+    course: Option<Res<Course>>,
+    mut frame: Local<u32>,
 ) {
+    // Ten times a second in a window at 60 Hz, where six plots a frame
+    // would cost a few milliseconds each; every frame of a screenshot run,
+    // whose frames are a quarter of a second apart.
+    *frame = frame.wrapping_add(1);
+    if course.is_none() && !(*frame).is_multiple_of(PLOT_EVERY) {
+        return;
+    }
     let points = wheels.operating_points();
     let plots = &mut *plots;
     // One curve a frame, the wheels taking turns.
