@@ -14,7 +14,7 @@ use rapier_terramech::{
 };
 use rapier3d::prelude::*;
 use terramech::Model;
-use testbed::rocker_bogie::{RockerBogie, RockerBogieSpec};
+use testbed::rocker_bogie::{LINKAGE_PGS_ITERATIONS, RockerBogie, RockerBogieSpec};
 use testbed::rover::{RapierRaycastRover, RaycastRover, RaycastTuning, Rover, RoverSpec, Vehicle};
 use testbed::terrain::Heightmap;
 use testbed::terrain::{SoilRegion, assets_dir};
@@ -60,8 +60,9 @@ enum SteppingArg {
 /// rocker-bogie or the four-wheel rover, driven at full throttle by their
 /// motors, firm and loose Wong-Reece soil on the demo's heightfield), with
 /// the soil plugin at its default settings and with rigid contacts
-/// (friction 0.8, Rapier's default integration parameters), stepped
-/// interleaved in one process.
+/// (friction 0.8, Rapier's default integration parameters; the
+/// rocker-bogie's two worlds at its linkage's `LINKAGE_PGS_ITERATIONS`),
+/// stepped interleaved in one process.
 ///
 /// Prints CSV to stdout: rovers, steps (timed steps per repeat),
 /// us_per_step_rigid, us_per_step_soil (medians over the repeats), ratio
@@ -341,6 +342,11 @@ impl RockerBogieFleet {
     fn new(heightmap: &Heightmap, poses: &[Pose], soil: Option<&SoilSetup<'_>>) -> Self {
         let regularization = soil.map_or(Regularization::default(), |s| s.regularization);
         let mut world = terrain_world(heightmap, soil);
+        // What the demo runs it at, on rigid contacts as on soil.
+        world
+            .physics
+            .integration_parameters
+            .num_internal_pgs_iterations = LINKAGE_PGS_ITERATIONS;
         let spec = RockerBogieSpec::default();
         let rovers = poses
             .iter()

@@ -20,10 +20,10 @@ use testbed::world::SoilWorld;
 
 /// The recorded trajectory hash. When a change to the physics is intended,
 /// run `cargo test --release --test determinism` and put the hash it
-/// prints here. Last changed when a plastic soil's compaction resistance
-/// came to follow the part of its law that carries the wheel
-/// (`rows::carried`), so that a wheel rolls out of loose soil onto firmer.
-const GOLDEN: u64 = 0x21f5_7084_5abd_2664;
+/// prints here. Last changed when a wheel on a heightfield came to bear
+/// on the face under its lower tread edge where that is deeper than the
+/// plane through the point nearest its centre (`query::contact_with`).
+const GOLDEN: u64 = 0xf86f_9736_4d5a_8c3b;
 
 /// FNV-1a over 32-bit words.
 struct Fnv(u64);

@@ -6,7 +6,7 @@
 use rapier_terramech::{ApplicationMode, Regularization, WheelHandle};
 use rapier3d::prelude::*;
 use terramech::{Model, Preset};
-use testbed::rocker_bogie::{RockerBogie, RockerBogieSpec};
+use testbed::rocker_bogie::{LINKAGE_PGS_ITERATIONS, RockerBogie, RockerBogieSpec};
 use testbed::rover::Rover;
 use testbed::terrain::{Heightmap, assets_dir};
 use testbed::world::SoilWorld;
@@ -24,6 +24,17 @@ fn all_on_ground(world: &SoilWorld, wheels: &[WheelHandle]) -> bool {
 /// A world on the demo terrain and a pose at (x, y) (z up; y > 0 is the
 /// firm clay, y < 0 the loose sand), heading +x, 1 cm above the highest
 /// ground within 1.5 m of it, from which a rover drops onto its wheels.
+/// The default rover at `pose`, its wheels regularized as the demo's are.
+fn spawn_rocker_bogie(world: &mut SoilWorld, pose: Pose) -> RockerBogie {
+    RockerBogie::spawn_in(
+        world,
+        &RockerBogieSpec::default(),
+        pose,
+        ApplicationMode::Implicit,
+        Regularization::ALL,
+    )
+}
+
 fn on_terrain(x: f32, y: f32) -> (SoilWorld, Pose) {
     let heightmap = Heightmap::load(&assets_dir().join("terrain/heightmap.png")).unwrap();
     let (world, _) = SoilWorld::on_demo_terrain(&heightmap, None).unwrap();
@@ -53,13 +64,7 @@ fn fractions_on_ground(x: f32, y: f32) -> (f64, f64) {
         on as f64 / steps as f64
     };
     let (mut world, pose) = on_terrain(x, y);
-    let rover = RockerBogie::spawn_in(
-        &mut world,
-        &RockerBogieSpec::default(),
-        pose,
-        ApplicationMode::Implicit,
-        Regularization::ALL,
-    );
+    let rover = spawn_rocker_bogie(&mut world, pose);
     let rocker_bogie = fraction(world, &|world| {
         let torques = rover.motor_torques(&world.physics.bodies, 1.0);
         rover.drive(&mut world.physics.bodies, torques);
@@ -152,4 +157,75 @@ fn the_rover_drives_the_circle_its_steering_is_set_for() {
             "steered for {radius} m, drove a circle of {driven} m"
         );
     }
+}
+
+/// The median over 13 s at full throttle on the firm lane (after 2 s to
+/// settle) of the widest gap between a linkage joint's two anchors \[m\],
+/// with `pgs_iterations` in the world's integration parameters, on soil
+/// or on rigid contacts.
+fn median_joint_gap(pgs_iterations: usize, soil: bool) -> f32 {
+    let (mut world, pose) = on_terrain(-60.0, 10.0);
+    if !soil {
+        world.plugin = None;
+    }
+    world
+        .physics
+        .integration_parameters
+        .num_internal_pgs_iterations = pgs_iterations;
+    let rover = spawn_rocker_bogie(&mut world, pose);
+    // The world holds only the linkage's joints until the plugin adds the
+    // wheels' soil joints in its first step.
+    let linkage: Vec<ImpulseJointHandle> = world
+        .physics
+        .impulse_joints
+        .iter()
+        .map(|(h, _)| h)
+        .collect();
+    let mut gaps = Vec::new();
+    for step in 0..(15.0 / DT) as usize {
+        let torques = rover.motor_torques(&world.physics.bodies, 1.0);
+        rover.drive(&mut world.physics.bodies, torques);
+        world.step();
+        if step as f32 * DT < 2.0 {
+            continue;
+        }
+        let physics = &world.physics;
+        let widest = linkage
+            .iter()
+            .filter_map(|h| physics.impulse_joints.get(*h))
+            .map(|joint| {
+                let anchor = |body: RigidBodyHandle, frame: &Pose| {
+                    physics.bodies[body].position() * frame.translation
+                };
+                anchor(joint.body1(), &joint.data.local_frame1)
+                    .distance(anchor(joint.body2(), &joint.data.local_frame2))
+            })
+            .fold(0.0, f32::max);
+        gaps.push(widest);
+    }
+    gaps.sort_by(f32::total_cmp);
+    gaps[gaps.len() / 2]
+}
+
+/// Every joint of the linkage holds its anchors together (revolute and
+/// spherical joints alike), so a gap is the solve's error. At
+/// `LINKAGE_PGS_ITERATIONS` the widest stays under 0.6 mm, less than half
+/// of what the plugin's own minimum of 4 leaves: the demo's setting
+/// holds a wheel to within a few times the firm clay's sinkage of where
+/// its linkage puts it.
+#[test]
+fn the_linkage_holds_at_the_demos_solver_setting() {
+    let (plugin_minimum, demo) = (
+        median_joint_gap(1, true),
+        median_joint_gap(LINKAGE_PGS_ITERATIONS, true),
+    );
+    println!(
+        "widest joint gap: {:.3} mm at the plugin's minimum, {:.3} mm at {LINKAGE_PGS_ITERATIONS}, \
+         {:.3} mm on rigid contacts at Rapier's defaults",
+        plugin_minimum * 1e3,
+        demo * 1e3,
+        median_joint_gap(1, false) * 1e3
+    );
+    assert!(demo < 6e-4, "{} mm", demo * 1e3);
+    assert!(demo < 0.5 * plugin_minimum);
 }

@@ -9,9 +9,28 @@ fn run(args: &[&str]) -> Output {
     common::run_example("rover", args)
 }
 
+/// Over the whole scripted course (40 s: the firm bumps, the sand, the
+/// ramp), the rocker-bogie's linkage keeps all six wheels down on at least
+/// 0.95 of the steps, where the four-wheel rover, jointed straight to its
+/// chassis, lifts a wheel on the firm clay's bumps (one run: 0.974
+/// against 0.580).
+#[test]
+fn the_rocker_bogie_keeps_every_wheel_down_over_the_course() {
+    let fraction = |vehicle| {
+        let out = run(&["--headless", "--vehicle", vehicle]);
+        assert!(out.status.success(), "{vehicle}");
+        common::last_json_line(&out)["all_wheels_on_ground_fraction"]
+            .as_f64()
+            .unwrap()
+    };
+    let (rocker_bogie, four_wheel) = (fraction("rocker-bogie"), fraction("four-wheel"));
+    assert!(rocker_bogie >= 0.95, "rocker-bogie {rocker_bogie}");
+    assert!(four_wheel < 0.8, "four-wheel {four_wheel}");
+}
+
 #[test]
 fn headless_course_prints_its_json_line() {
-    let (mut distances, mut fractions) = (Vec::new(), Vec::new());
+    let mut distances = Vec::new();
     for vehicle in ["rocker-bogie", "four-wheel", "raycast"] {
         let out = run(&["--headless", "--seconds", "12", "--vehicle", vehicle]);
         assert!(
@@ -41,17 +60,7 @@ fn headless_course_prints_its_json_line() {
         assert_eq!(json["finite"], true, "{vehicle}");
         assert_eq!(json["upright"], true, "{vehicle}");
         distances.push(json["distance_m"].as_f64().unwrap());
-        fractions.push(on_ground);
     }
-    // The rocker-bogie's linkage keeps its wheels down where the
-    // four-wheel rover, jointed straight to its chassis, lifts them (12 s,
-    // one run: 0.942 against 0.454); a regression bound, short of the 0.95
-    // the demo aims at (see the README's Limits).
-    let [rocker_bogie, four_wheel, _] = fractions[..] else {
-        unreachable!()
-    };
-    assert!(rocker_bogie > 0.92, "rocker-bogie {rocker_bogie}");
-    assert!(four_wheel < 0.8, "four-wheel {four_wheel}");
     // The ray-cast twin has the four-wheel rover's masses, wheels and
     // motors: it drives the same course about as far.
     let [_, body, raycast] = distances[..] else {

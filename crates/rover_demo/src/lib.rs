@@ -13,7 +13,7 @@ use bevy_terramech::{
     SoilWheelTelemetry, TerramechState, WheelControls,
 };
 use rapier_terramech::{ApplicationMode, RecordSettings, Regularization, WheelTelemetry};
-use testbed::rocker_bogie::{Linkage, PartKind, set_steering};
+use testbed::rocker_bogie::{LINKAGE_PGS_ITERATIONS, Linkage, PartKind, set_steering};
 use testbed::rover::{RaycastTuning, raycast_chassis_height, raycast_chassis_mass};
 
 pub mod plots;
@@ -782,10 +782,21 @@ pub fn soils_ready(state: &TerramechState) -> bool {
 
 /// The physics set-up every rover app uses: bevy_rapier3d in `FixedUpdate`
 /// at `dt` (each step split in four by the soil plugin's default
-/// stepping), the soil plugin, the drive and the metrics.
+/// stepping) with the PGS iterations the rocker-bogie's linkage wants
+/// ([`LINKAGE_PGS_ITERATIONS`]), the soil plugin, the drive and the
+/// metrics.
 pub fn add_rover_physics(app: &mut App, dt: f32) {
+    let context = RapierContextInitialization::InitializeDefaultRapierContext {
+        integration_parameters: bevy_rapier3d::rapier::prelude::IntegrationParameters {
+            num_internal_pgs_iterations: LINKAGE_PGS_ITERATIONS,
+            ..default()
+        },
+        rapier_configuration: RapierConfiguration::new(1.0),
+    };
     app.add_plugins((
-        RapierPhysicsPlugin::<bevy_terramech::BevyTerramechHooks>::default().in_fixed_schedule(),
+        RapierPhysicsPlugin::<bevy_terramech::BevyTerramechHooks>::default()
+            .in_fixed_schedule()
+            .with_custom_initialization(context),
         bevy_terramech::TerramechPlugin::default(),
     ))
     .insert_resource(TimestepMode::Fixed { dt, substeps: 1 })

@@ -133,6 +133,21 @@ impl RockerBogieSpec {
 /// turn 39 degrees and the inner middle wheel rolls on a 1.35 m circle.
 pub const MIN_TURN_RADIUS: f32 = 2.5;
 
+/// The PGS iterations per solver substep a world with this rover wants
+/// (Rapier's `num_internal_pgs_iterations`, default 1; the soil plugin's
+/// split steps take at least 4). From the body to a wheel the linkage runs
+/// through up to four joints, over arms 34 and differential parts 170
+/// times lighter than the 677 kg body, and closes a loop through the
+/// differential, which Rapier's iterations hold together only as far as
+/// they converge: at full throttle over the firm lane, the widest-open joint
+/// gapped by 2.2 mm (median) at the plugin's 4, about 1 mm at 8 and
+/// 0.48 mm at 16, and by 10 mm on rigid contacts at Rapier's defaults
+/// (`tests/rocker_bogie.rs` measures it). The firm clay bears a wheel
+/// 0.07-0.14 mm deep, so a joint opening by a millimetre lifts a wheel off
+/// it: all six wheels were down on 0.943, 0.961 and 0.974 of the demo
+/// course's steps at 4, 8 and 16.
+pub const LINKAGE_PGS_ITERATIONS: usize = 16;
+
 /// Each differential part's mass \[kg\].
 const SMALL_PART_MASS: f32 = 4.0;
 

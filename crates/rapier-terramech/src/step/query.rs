@@ -278,7 +278,68 @@ pub(crate) fn contact_with(
     } else {
         (offset / distance, distance)
     };
-    frame_on_plane(handle, normal_ws, height, centre_ws, axle_ws, shape)
+    let centre = frame_on_plane(handle, normal_ws, height, centre_ws, axle_ws, shape);
+    let Some(heightfield) = collider.shape().as_heightfield() else {
+        return centre;
+    };
+    // The plane through the point nearest the centre is the face under the
+    // middle of the tread; a wide tread over a valley of the heightfield's
+    // faces bears on the face under its lower edge instead, and with only
+    // the middle's plane a wheel resting on that edge left the soil
+    // whenever the face nearest its centre changed.
+    let bottom = shape.tread(axle_ws, normal_ws).bottom;
+    let mut deepest = centre;
+    for side in [-1.0f32, 1.0] {
+        let edge_ws = centre_ws + axle_ws * (side * shape.half_width) + bottom;
+        let Some((face_normal, on_face)) =
+            face_under(heightfield, pose_ws.inverse_transform_point(edge_ws))
+        else {
+            continue;
+        };
+        let face_normal_ws = pose_ws.rotation * face_normal;
+        // Against a face tilted the other way, the tread's lowest point is
+        // its other edge, over another face.
+        if side * axle_ws.dot(face_normal_ws) > 0.0 {
+            continue;
+        }
+        let height = (centre_ws - pose_ws.transform_point(on_face)).dot(face_normal_ws);
+        let depth = shape.tread(axle_ws, face_normal_ws).lowest - height;
+        if depth > deepest.map_or(0.0, |frame| frame.sinkage) {
+            deepest = frame_on_plane(handle, face_normal_ws, height, centre_ws, axle_ws, shape);
+        }
+    }
+    deepest
+}
+
+/// The face of `heightfield` straight above or below `local` (in the
+/// heightfield's frame): its unit normal, pointing up, and one of its
+/// corners; None off the footprint or over a removed face. Found from the
+/// cell under the point, with no search.
+fn face_under(heightfield: &HeightField, local: Vector) -> Option<(Vector, Vector)> {
+    let (i, j) = heightfield.cell_at_point(local)?;
+    let (first, second) = heightfield.triangles_at(i, j);
+    // Which side of a triangle's edge (a, b) the point's vertical line
+    // passes, in the horizontal plane.
+    let side = |a: Vector, b: Vector| (b.x - a.x) * (local.z - a.z) - (b.z - a.z) * (local.x - a.x);
+    let contains = |t: &Triangle| {
+        let sides = [side(t.a, t.b), side(t.b, t.c), side(t.c, t.a)];
+        sides.iter().all(|s| *s >= 0.0) || sides.iter().all(|s| *s <= 0.0)
+    };
+    let face = match (first, second) {
+        (Some(a), Some(b)) => {
+            if contains(&a) {
+                a
+            } else {
+                b
+            }
+        }
+        (Some(t), None) | (None, Some(t)) if contains(&t) => t,
+        _ => return None,
+    };
+    let normal = (face.b - face.a).cross(face.c - face.a);
+    let normal = if normal.y < 0.0 { -normal } else { normal };
+    let length = normal.length();
+    (length > 0.0 && length.is_finite()).then(|| (normal / length, face.a))
 }
 
 /// The contact of a wheel of `shape` centred at `centre_ws` with axle
@@ -327,5 +388,76 @@ pub(crate) fn collider_pose_ws(collider: &Collider, bodies: &RigidBodySet) -> Po
     ) {
         (Some(body), Some(local)) => *body.position() * *local,
         _ => *collider.position(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RADIUS: f32 = 0.25;
+    const HALF_WIDTH: f32 = 0.2;
+
+    /// Two faces across the axle (z): level for z < 0 and rising at
+    /// `slope` for z > 0, over x in [-1, 1] and z in [-1, 1]; the
+    /// heights do not vary along x, so each cell's two triangles share
+    /// their plane.
+    fn crease(slope: f32) -> Collider {
+        let heights = Array2::new(3, 2, vec![0.0, 0.0, slope, 0.0, 0.0, slope]);
+        ColliderBuilder::heightfield(heights, Vector::new(2.0, 1.0, 2.0)).build()
+    }
+
+    /// The contact of a level wheel (axle along z) centred at z = -0.1,
+    /// `height` above the level face.
+    fn contact(collider: &Collider, height: f32) -> Option<ContactFrame> {
+        contact_with(
+            ColliderHandle::invalid(),
+            collider,
+            &Pose::IDENTITY,
+            Vector::new(0.0, height, -0.1),
+            Vector::Z,
+            WheelShape {
+                radius: RADIUS,
+                half_width: HALF_WIDTH,
+            },
+        )
+    }
+
+    /// The +z edge, 0.1 m past the crease, dips into the rising face while
+    /// the face nearest the centre, the level one, is 2 mm below the rim:
+    /// the sinkage is the edge's depth below the rising plane,
+    /// (s 0.1 - 0.002) / sqrt(1 + s^2), along that plane's normal.
+    #[test]
+    fn a_tread_edge_over_a_rising_face_bears_on_it() {
+        let slope = 0.2;
+        let frame = contact(&crease(slope), RADIUS + 0.002).expect("the edge touches");
+        let norm = (1.0 + slope * slope).sqrt();
+        let expected = (slope * (HALF_WIDTH - 0.1) - 0.002) / norm;
+        assert!(
+            (frame.sinkage - expected).abs() < 1e-6,
+            "sinkage {} m, expected {expected} m",
+            frame.sinkage
+        );
+        let normal = Vector::new(0.0, 1.0, -slope) / norm;
+        assert!(
+            frame.normal_ws.distance(normal) < 1e-6,
+            "{:?}",
+            frame.normal_ws
+        );
+    }
+
+    /// Over a face falling away past the crease, the level face under the
+    /// rest of the tread carries it: the sinkage is the 1 mm the rim is
+    /// below that face, not the depth of the -z edge under the falling
+    /// face's plane carried across the crease.
+    #[test]
+    fn a_tread_edge_over_a_falling_face_leaves_the_level_face_bearing() {
+        let frame = contact(&crease(-0.2), RADIUS - 0.001).expect("the rim touches");
+        assert!(
+            (frame.sinkage - 0.001).abs() < 1e-6,
+            "sinkage {} m",
+            frame.sinkage
+        );
+        assert!(frame.normal_ws.distance(Vector::Y) < 1e-6);
     }
 }
